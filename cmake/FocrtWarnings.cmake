@@ -1,7 +1,7 @@
 # Warnings are errors everywhere. focrt_freestanding(target) adds the MCU rules (no exceptions, no RTTI)
 # to a target that must also build for the Cortex-M4F.
-add_compile_options(-Wall -Wextra -Wpedantic -Wdouble-promotion -Wshadow -Wnon-virtual-dtor
-                    -Wcast-align -Wformat=2 -Wimplicit-fallthrough -Werror)
+add_compile_options(-Wall -Wextra -Wpedantic -Wdouble-promotion -Wshadow -Wcast-align -Wformat=2
+                    -Wimplicit-fallthrough -Werror $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>)
 
 function(focrt_freestanding target)
   get_target_property(type ${target} TYPE)
