@@ -1,0 +1,142 @@
+// The dq current controller run once per PWM period: a PI per axis, decoupling feed-forward from the dq
+// machine model, a voltage limit |V| <= ratio * Vbus/sqrt(3) with d-axis priority, and anti-windup tied to
+// that limit. It knows no hardware and no angle: the caller does Clarke/Park before and inverse Park/SVPWM
+// after (see foc_step.hpp). It must never output a voltage vector longer than the limit, and never
+// allocate or block.
+//
+// Feed-forward uses the measured currents:  v_d = PI_d - w*Lq*iq,  v_q = PI_q + w*Ld*id + w*lambda
+// (docs/conventions.md dq model). Limit: Vd is clamped to +-Vmax first, then Vq to +-sqrt(Vmax^2 - Vd^2).
+// The clamp is applied inside each axis' PI (limits moved every step), so back-calculation sees the value
+// actually applied.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "focrt/foc/constants.hpp"
+#include "focrt/foc/pi.hpp"
+#include "focrt/foc/pi_design.hpp"
+#include "focrt/foc/transforms.hpp"
+
+namespace focrt::foc {
+
+template <typename T>
+struct CurrentLoopConfig {
+  T kp_d{};  // V/A
+  T ki_d{};  // V/(A s)
+  T kp_q{};
+  T ki_q{};
+  T ld_H{};
+  T lq_H{};
+  T flux_linkage_Wb{};
+  T ts_s{};
+  bool decoupling = true;
+  T max_voltage_ratio{T(1)};  // fraction of the linear SVPWM limit Vbus/sqrt(3)
+  AntiWindup anti_windup = AntiWindup::kBackCalculation;
+  T kaw_1_s{};  // back-calculation gain; 0 selects default_kaw(kp, ki) per axis
+};
+
+template <typename T>
+struct CurrentLoopOutput {
+  Dq<T> v_V{};
+  bool saturated = false;  // either axis on its limit this step
+  T v_limit_V{};           // ratio * Vbus/sqrt(3) used this step
+};
+
+// Gains from bandwidth (kp = 2 pi f L, ki = 2 pi f R) per axis; empty for an invalid plant.
+template <typename T>
+[[nodiscard]] inline std::optional<CurrentLoopConfig<T>> current_loop_config_from_bandwidth(
+    T resistance_ohm, T ld_H, T lq_H, T flux_linkage_Wb, T ts_s, T bandwidth_Hz) {
+  const auto d = current_pi_gains_from_bandwidth(ld_H, resistance_ohm, bandwidth_Hz);
+  const auto q = current_pi_gains_from_bandwidth(lq_H, resistance_ohm, bandwidth_Hz);
+  if (!d || !q || !(ts_s > T(0))) return std::nullopt;
+  CurrentLoopConfig<T> c;
+  c.kp_d = d->kp;
+  c.ki_d = d->ki;
+  c.kp_q = q->kp;
+  c.ki_q = q->ki;
+  c.ld_H = ld_H;
+  c.lq_H = lq_H;
+  c.flux_linkage_Wb = flux_linkage_Wb;
+  c.ts_s = ts_s;
+  return c;
+}
+
+// Angle for the inverse Park of a voltage computed from currents sampled now. The voltage is latched at
+// the next PWM update and acts, on average, over the period after that: its centre lies 1.5 periods after
+// the sample, so the rotor has turned omega*1.5*Ts by then. Pass delay_periods = 0 to disable.
+template <typename T>
+[[nodiscard]] inline T delay_compensated_angle_rad(T theta_rad, T omega_rad_s, T ts_s,
+                                                   T delay_periods = T(1.5)) {
+  return theta_rad + omega_rad_s * ts_s * delay_periods;
+}
+
+template <typename T>
+class CurrentLoop {
+ public:
+  CurrentLoop() = default;
+  explicit CurrentLoop(const CurrentLoopConfig<T>& config) { configure(config); }
+
+  void configure(const CurrentLoopConfig<T>& config) {
+    config_ = config;
+    pi_d_.configure(axis_config(config.kp_d, config.ki_d));
+    pi_q_.configure(axis_config(config.kp_q, config.ki_q));
+    reset();
+  }
+  [[nodiscard]] const CurrentLoopConfig<T>& config() const { return config_; }
+
+  // RT: one PWM period. Currents in A (amplitude-invariant dq, peak phase), omega electrical, vbus in V.
+  CurrentLoopOutput<T> isr_update(Dq<T> i_ref_A, Dq<T> i_meas_A, T omega_e_rad_s, T vbus_V) {
+    CurrentLoopOutput<T> out;
+    const T vbus = std::isfinite(vbus_V) ? std::max(vbus_V, T(0)) : T(0);
+    const T vmax = std::max(config_.max_voltage_ratio, T(0)) * vbus * kInvSqrt3<T>;
+    out.v_limit_V = vmax;
+    T ff_d = T(0);
+    T ff_q = T(0);
+    if (config_.decoupling && std::isfinite(omega_e_rad_s)) {
+      ff_d = -omega_e_rad_s * config_.lq_H * i_meas_A.q;
+      ff_q = omega_e_rad_s * (config_.ld_H * i_meas_A.d + config_.flux_linkage_Wb);
+    }
+    const T vd = pi_d_.isr_update(i_ref_A.d - i_meas_A.d, ff_d, -vmax, vmax);
+    const T vq_max = std::sqrt(std::max(vmax * vmax - vd * vd, T(0)));
+    const T vq = pi_q_.isr_update(i_ref_A.q - i_meas_A.q, ff_q, -vq_max, vq_max);
+    out.v_V = {vd, vq};
+    out.saturated = pi_d_.saturated() || pi_q_.saturated();
+    return out;
+  }
+
+  void reset() {
+    pi_d_.reset();
+    pi_q_.reset();
+  }
+
+  // Pre-load the integrators (bumpless transfer, e.g. from voltage mode): the PI outputs are
+  // integrator + kp*e, so this sets the voltage the loop starts from with zero error, less feed-forward.
+  void reset(Dq<T> integrator_V) {
+    pi_d_.reset(integrator_V.d);
+    pi_q_.reset(integrator_V.q);
+  }
+
+  [[nodiscard]] const Pi<T>& pi_d() const { return pi_d_; }
+  [[nodiscard]] const Pi<T>& pi_q() const { return pi_q_; }
+
+ private:
+  PiConfig<T> axis_config(T kp, T ki) const {
+    PiConfig<T> c;
+    c.kp = kp;
+    c.ki = ki;
+    c.ts_s = config_.ts_s;
+    c.out_min = T(0);
+    c.out_max = T(0);
+    c.anti_windup = config_.anti_windup;
+    c.kaw_1_s = config_.kaw_1_s > T(0) ? config_.kaw_1_s : default_kaw(kp, ki);
+    return c;
+  }
+
+  CurrentLoopConfig<T> config_{};
+  Pi<T> pi_d_{};
+  Pi<T> pi_q_{};
+};
+
+}  // namespace focrt::foc
