@@ -25,3 +25,4 @@ file(GLOB extra_lists ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${extra_lists})
   include(${f})  # one file per image family, e.g. firmware_selftest.cmake
 endforeach()
+focrt_add_qemu_test(IMAGE libs_selftest)
