@@ -1,0 +1,115 @@
+// Trajectory limiter: turns a (position, velocity) command into a setpoint that moves toward it with
+// |velocity| <= v_max and |acceleration| <= a_max, arriving at the target with the commanded velocity
+// (the target itself moves at that velocity), as moteus' position mode does. With a NaN target position
+// it only ramps the velocity (velocity mode). Runs in the ISR: O(1), no allocation, no double.
+// It must never produce a step in setpoint velocity larger than a_max·dt while limits are finite.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace focrt::control {
+
+template <typename T>
+struct TrajectoryLimits {
+  T max_velocity_rev_s = std::numeric_limits<T>::infinity();
+  T max_acceleration_rev_s2 = std::numeric_limits<T>::infinity();
+};
+
+template <typename T>
+struct TrajectorySetpoint {
+  T position_rev = T(0);
+  T velocity_rev_s = T(0);
+  T acceleration_rev_s2 = T(0);
+  bool complete = true;  // the setpoint has reached the (moving) target
+};
+
+template <typename T>
+class TrajectoryLimiter {
+ public:
+  // Start from the measured state (entering position mode from another mode).
+  void reset(T position_rev, T velocity_rev_s) {
+    sp_ = TrajectorySetpoint<T>{position_rev, velocity_rev_s, T(0), false};
+  }
+
+  const TrajectorySetpoint<T>& setpoint() const { return sp_; }
+
+  // RT: one step of dt seconds. target_position_rev may be NaN (velocity only).
+  const TrajectorySetpoint<T>& isr_update(T target_position_rev, T target_velocity_rev_s,
+                                          const TrajectoryLimits<T>& lim, T dt_s) {
+    const T a_max = lim.max_acceleration_rev_s2;
+    const T v_max = lim.max_velocity_rev_s;
+    const T v_target = std::fmax(-v_max, std::fmin(v_max, target_velocity_rev_s));
+    const T v_prev = sp_.velocity_rev_s;
+
+    if (std::isnan(target_position_rev)) {
+      // Velocity mode: ramp velocity, integrate position.
+      const T dv = limit_step(v_target - v_prev, a_max * dt_s);
+      const T v_new = v_prev + dv;
+      sp_.position_rev += T(0.5) * (v_prev + v_new) * dt_s;
+      sp_.velocity_rev_s = v_new;
+      sp_.acceleration_rev_s2 = dv / dt_s;
+      sp_.complete = (v_new == v_target);
+      return sp_;
+    }
+
+    if (!std::isfinite(a_max) && !std::isfinite(v_max)) {
+      sp_.position_rev = target_position_rev;
+      sp_.velocity_rev_s = target_velocity_rev_s;
+      sp_.acceleration_rev_s2 = T(0);
+      sp_.complete = true;
+      return sp_;
+    }
+
+    // Work relative to the target, which moves at v_target: e = target - setpoint.
+    const T e = target_position_rev - sp_.position_rev;
+    const T ev = v_target - v_prev;  // relative velocity of target w.r.t. setpoint
+    const T a_step = a_max * dt_s;
+    // Locked on when following the target for this step stays inside the limits (the target advanced by
+    // v_target·dt since the last step when the setpoint was on it).
+    const T capture =
+        std::fmax(capture_distance(a_max, v_max, dt_s),
+                  T(16) * std::numeric_limits<T>::epsilon() * (T(1) + std::fabs(target_position_rev)));
+    if (std::fabs(e - v_target * dt_s) <= capture && std::fabs(ev) <= a_step) {
+      // Locked on: follow the target exactly.
+      sp_.acceleration_rev_s2 = (v_target - v_prev) / dt_s;
+      sp_.position_rev = target_position_rev;
+      sp_.velocity_rev_s = v_target;
+      sp_.complete = true;
+      return sp_;
+    }
+    // Desired relative velocity: the fastest approach from which braking at a_max still ends on the target
+    // with its velocity, less half a step so the discrete braking does not overshoot. e_rel is the error
+    // left after this step if the setpoint moved with the target.
+    const T e_rel = e - v_target * dt_s;
+    T v_rel_des = std::fabs(e_rel) / dt_s;
+    if (std::isfinite(a_max)) {
+      const T s = std::fmax(T(0), std::fabs(e_rel) - T(0.5) * std::fabs(ev) * dt_s);
+      v_rel_des = std::fmin(v_rel_des, std::sqrt(T(2) * a_max * s));
+    }
+    v_rel_des = std::copysign(v_rel_des, e_rel);
+    // Absolute desired velocity, within the velocity limit.
+    T v_des = v_target + v_rel_des;
+    v_des = std::fmax(-v_max, std::fmin(v_max, v_des));
+    const T dv = limit_step(v_des - v_prev, a_step);
+    const T v_new = v_prev + dv;
+    sp_.position_rev += T(0.5) * (v_prev + v_new) * dt_s;
+    sp_.velocity_rev_s = v_new;
+    sp_.acceleration_rev_s2 = dv / dt_s;
+    sp_.complete = false;
+    return sp_;
+  }
+
+ private:
+  static T limit_step(T x, T lim) { return std::fmax(-lim, std::fmin(lim, x)); }
+  static T capture_distance(T a_max, T v_max, T dt_s) {
+    // Within this distance the remaining motion fits in one step at the limits.
+    T d = std::isfinite(a_max) ? a_max * dt_s * dt_s : std::numeric_limits<T>::infinity();
+    if (std::isfinite(v_max)) d = std::fmin(d, v_max * dt_s);
+    return d;
+  }
+
+  TrajectorySetpoint<T> sp_{};
+};
+
+}  // namespace focrt::control
