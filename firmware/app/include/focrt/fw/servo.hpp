@@ -1,0 +1,473 @@
+// The servo: the whole motor-control law of one axis, written against the hardware layer H (a type
+// satisfying Hal<H, T>) and nothing else, so the MCU board and the SIL plant run the same code.
+//   isr_step()  RT, once per PWM period: sensors → encoder/PLL → safety → watchdog → mode logic →
+//               Id/Iq refs → dq current loop → inverse Park → SVPWM → duties.
+//   poll()      main loop: thermal model, I²t peak budget, derived values; never touches the hardware.
+//   command()   main loop: hands a command to the ISR through a double buffer (swapped at a period start).
+//   status()    main loop: a consistent copy of what the ISR published last.
+// Faults latch, put the gates off (freewheel) in the ISR that detects them, and clear only on a stop
+// command. The servo must never enable the gates in mode 0 or 1, never brake unless mode 15 is
+// commanded, and never use double on the MCU (T = float there).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "focrt/control/encoder_pll.hpp"
+#include "focrt/control/peak_current_limiter.hpp"
+#include "focrt/control/position_law.hpp"
+#include "focrt/control/trajectory.hpp"
+#include "focrt/foc/current_loop.hpp"
+#include "focrt/foc/fast_trig.hpp"
+#include "focrt/foc/field_weakening.hpp"
+#include "focrt/foc/svpwm.hpp"
+#include "focrt/foc/thermal.hpp"
+#include "focrt/foc/transforms.hpp"
+#include "focrt/fw/command.hpp"
+#include "focrt/fw/config.hpp"
+#include "focrt/fw/derived.hpp"
+#include "focrt/fw/double_buffer.hpp"
+#include "focrt/fw/hal.hpp"
+#include "focrt/fw/modes.hpp"
+
+namespace focrt::fw {
+
+template <class H, typename T = float>
+requires Hal<H, T>
+class Servo {
+ public:
+  // Main loop → ISR, refreshed by poll().
+  struct PollOutput {
+    T current_limit_A = T(0);  // I²t budget × thermal-model derating
+    T model_temperature_C = T(0);
+    bool model_over_temperature = false;
+  };
+
+  explicit Servo(H& hal) : hal_(hal) { (void)configure(ServoConfig<T>{}); }
+
+  // Not RT. Validates, derives, and hands the derived values to the ISR; false leaves everything unchanged.
+  [[nodiscard]] bool configure(const ServoConfig<T>& cfg) {
+    const auto d = derive(cfg);
+    if (!d) return false;
+    config_ = cfg;
+    hal_.set_pwm_rate_Hz(cfg.pwm_rate_Hz);
+    foc::ThermalConfig<T> th;
+    th.resistance_ohm = cfg.motor_resistance_ohm;
+    th.thermal_resistance_K_W = cfg.motor_thermal_resistance_K_W;
+    th.thermal_capacity_J_K = cfg.motor_thermal_capacity_J_K;
+    th.ambient_C = cfg.motor_ambient_C;
+    th.derate_temperature_C = cfg.derate_temperature_C;
+    th.fault_temperature_C = cfg.fault_temperature_C;
+    th.ts_s = kThermalStep_s;
+    const T t_prev = thermal_.temperature_C();
+    thermal_.configure(th);
+    if (thermal_seeded_) thermal_.reset(t_prev);
+    peak_cfg_ = {cfg.max_current_A, cfg.peak_current_A, cfg.peak_time_s};
+    derived_buf_.write(*d);
+    push_poll_output();
+    return true;
+  }
+
+  // Not RT. conf set: one key, validated against the schema and the whole configuration.
+  [[nodiscard]] ConfigSetResult set_config_value(const char* key, float value) {
+    ServoConfig<T> c = config_;
+    const ConfigSetResult r = config_set(c, key, value);
+    if (r != ConfigSetResult::kOk) return r;
+    return configure(c) ? ConfigSetResult::kOk : ConfigSetResult::kOutOfRange;
+  }
+
+  const ServoConfig<T>& config() const { return config_; }
+  void command(const ServoCommand<T>& cmd) { cmd_buf_.write(cmd); }
+  ServoStatus<T> status() const { return status_buf_.read(); }
+
+  // Not RT: main-loop housekeeping, dt_s since the last call.
+  void poll(T dt_s) {
+    const ServoStatus<T> s = status_buf_.read();
+    if (!thermal_seeded_) {
+      thermal_.reset(s.temperature_C);
+      thermal_seeded_ = true;
+    }
+    thermal_acc_s_ += dt_s;
+    while (thermal_acc_s_ >= kThermalStep_s) {
+      thermal_.isr_update(s.i_d_A, s.i_q_A);
+      thermal_acc_s_ -= kThermalStep_s;
+    }
+    peak_.update(peak_cfg_, std::sqrt(s.i_d_A * s.i_d_A + s.i_q_A * s.i_q_A), dt_s);
+    push_poll_output();
+  }
+
+  // RT: one PWM period.
+  void isr_step() {
+    ++isr_count_;
+    if (derived_buf_.isr_swap()) apply_derived();
+    poll_buf_.isr_swap();
+    const bool new_command = cmd_buf_.isr_swap();
+    const DerivedParams<T>& d = derived_buf_.isr_current();
+    const PollOutput& po = poll_buf_.isr_current();
+
+    const IsrTiming timing = hal_.isr_timing();
+    const AdcSample<T> adc = hal_.isr_read_adc();
+    const EncoderSample enc = hal_.isr_read_encoder();
+
+    // Encoder: PLL for position/velocity, the raw count for the angle (no filter lag).
+    bool encoder_ok = enc.valid;
+    if (enc.valid) {
+      if (!pll_started_) {
+        pll_.reset(enc.count);
+        pll_started_ = true;
+      } else if (std::fabs(pll_.isr_update(enc.count)) > d.jump_threshold_rev) {
+        encoder_ok = false;
+      }
+      if (encoder_ok) {
+        const T sign = d.invert ? T(-1) : T(1);
+        const T e = d.pole_pairs_f * sign * (pll_.counts_to_rev(enc.count) - d.encoder_offset_rev);
+        theta_e_rad_ = foc::kTwoPi<T> * (e - std::floor(e));
+      }
+    }
+    encoder_ok = encoder_ok && pll_started_;
+    const T sign = d.invert ? T(-1) : T(1);
+    position_rev_ = sign * pll_.position_rev();
+    velocity_rev_s_ = sign * pll_.velocity_rev_s();
+    const T omega_e = velocity_rev_s_ * d.rev_s_to_rad_s_e;
+
+    // Currents in the firmware's phase frame (invert swaps b and c).
+    const T ia = adc.i_a_A;
+    const T ib = d.invert ? adc.i_c_A : adc.i_b_A;
+    const T ic = d.invert ? adc.i_b_A : adc.i_c_A;
+    sc_ = foc::fast_sin_cos(theta_e_rad_);
+    i_meas_ = foc::park(foc::clarke(ia, ib), sc_.sin, sc_.cos);
+    vbus_V_ = adc.vbus_V;
+
+    if (new_command) handle_command(cmd_buf_.isr_current(), d);
+
+    // Safety, whenever the gates may be on. Order = seed §14 hierarchy.
+    if (is_active(mode_)) {
+      Fault f = Fault::kNone;
+      const T i_peak = std::fmax(std::fabs(ia), std::fmax(std::fabs(ib), std::fabs(ic)));
+      if (!(i_peak <= d.trip_A)) {
+        f = Fault::kMotorDriver;
+      } else if (adc.temperature_C >= d.fault_temperature_C || po.model_over_temperature) {
+        f = Fault::kOverTemperature;
+      } else if (!(vbus_V_ >= d.min_voltage_V)) {
+        f = Fault::kUnderVoltage;
+      } else if (vbus_V_ > d.max_voltage_V) {
+        f = Fault::kOverVoltage;
+      } else if (!encoder_ok) {
+        f = Fault::kEncoder;
+      } else if (timing.overrun) {
+        f = Fault::kPwmCycleOverrun;
+      } else if (timing.cycles_per_period != 0 &&
+                 (timing.cycles_since_last > timing.cycles_per_period + timing.cycles_per_period / 10 ||
+                  timing.cycles_since_last + timing.cycles_per_period / 10 < timing.cycles_per_period)) {
+        f = Fault::kTimingViolation;
+      }
+      if (f != Fault::kNone) enter_fault(f);
+    }
+
+    // Watchdog: commands stopped arriving.
+    if (watchdog_periods_ != 0 && (mode_ == Mode::kCurrent || mode_ == Mode::kVoltageDq ||
+                                   mode_ == Mode::kPosition || mode_ == Mode::kZeroVelocity)) {
+      if (isr_count_ - last_command_isr_ > watchdog_periods_) {
+        mode_ = Mode::kPositionTimeout;
+        law_.reset();
+      }
+    }
+
+    // Current limit: I²t budget and model derating from the main loop, measured-temperature derating here.
+    current_limit_A_ =
+        po.current_limit_A *
+        foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C);
+    limit_ = current_limit_A_ < po.current_limit_A ? Limit::kMotorTemperature : Limit::kNone;
+    i_ref_ = {T(0), T(0)};
+    v_out_ = {T(0), T(0)};
+    torque_cmd_Nm_ = T(0);
+
+    const ServoCommand<T>& cmd = cmd_buf_.isr_current();
+    switch (mode_) {
+      case Mode::kStopped:
+      case Mode::kFault:
+        gates_off();
+        break;
+      case Mode::kBrake:
+        gates_ = Gates::kBrake;
+        hal_.isr_set_gates(Gates::kBrake);
+        break;
+      case Mode::kVoltageDq: {
+        const T vmax = d.current_loop.max_voltage_ratio * vbus_V_ * foc::kInvSqrt3<T>;
+        foc::Dq<T> v{cmd.v_d_V, cmd.v_q_V};
+        const T mag = foc::magnitude(v);
+        if (mag > vmax) {
+          v = {v.d * vmax / mag, v.q * vmax / mag};
+          limit_ = Limit::kVoltage;
+        }
+        output_voltage(v, omega_e, d);
+        break;
+      }
+      case Mode::kCurrent:
+        run_current(cmd.i_d_A, cmd.i_q_A, omega_e, d);
+        break;
+      case Mode::kPosition:
+      case Mode::kZeroVelocity:
+      case Mode::kPositionTimeout: {
+        if (mode_ == Mode::kPositionTimeout && d.timeout_behaviour == TimeoutBehaviour::kFreewheel) {
+          gates_off();
+          break;
+        }
+        const T torque = position_torque(cmd, d);
+        run_current(T(0), torque * d.inv_kt_A_Nm, omega_e, d);
+        break;
+      }
+    }
+    publish(timing, adc, po, d);
+  }
+
+ private:
+  static constexpr T kThermalStep_s = T(0.001);
+
+  void apply_derived() {
+    const DerivedParams<T>& d = derived_buf_.isr_current();
+    const foc::Dq<T> integ{current_loop_.pi_d().integrator(), current_loop_.pi_q().integrator()};
+    current_loop_.configure(d.current_loop);
+    current_loop_.reset(integ);  // a gain change is bumpless
+    fw_.configure(d.field_weakening);
+    pll_.configure(d.encoder_cpr, d.encoder_pll_filter_Hz, d.ts_s);
+  }
+
+  void push_poll_output() {
+    PollOutput po;
+    po.current_limit_A =
+        (peak_.limit_A() > T(0) ? peak_.limit_A() : peak_cfg_.peak_A) * thermal_.derate_scale();
+    po.model_temperature_C = thermal_.temperature_C();
+    po.model_over_temperature = thermal_seeded_ && thermal_.temperature_C() >= config_.fault_temperature_C;
+    poll_buf_.write(po);
+  }
+
+  // RT.
+  void handle_command(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
+    if (cmd.mode == Mode::kStopped) {
+      mode_ = Mode::kStopped;
+      fault_ = Fault::kNone;
+      watchdog_periods_ = 0;
+      return;
+    }
+    // Fault and position timeout are latched until a stop.
+    if (mode_ == Mode::kFault || mode_ == Mode::kPositionTimeout) return;
+    const Mode prev = mode_;
+    switch (cmd.mode) {
+      case Mode::kBrake:
+      case Mode::kVoltageDq:
+      case Mode::kCurrent:
+      case Mode::kPosition:
+      case Mode::kZeroVelocity:
+        mode_ = cmd.mode;
+        break;
+      default:
+        return;  // not commandable (fault, timeout) or not implemented: ignored
+    }
+    last_command_isr_ = isr_count_;
+    const T timeout_s = cmd.watchdog_timeout_s < T(0) ? d.default_timeout_s : cmd.watchdog_timeout_s;
+    watchdog_periods_ =
+        std::isfinite(timeout_s) ? std::max<std::uint32_t>(1, std::uint32_t(timeout_s * d.pwm_rate_Hz)) : 0;
+    const bool was_driving = prev == Mode::kVoltageDq || prev == Mode::kCurrent || prev == Mode::kPosition ||
+                             prev == Mode::kZeroVelocity;
+    if (!was_driving) {
+      current_loop_.reset();
+      fw_.reset();
+    }
+    if (mode_ == Mode::kPosition) {
+      if (prev != Mode::kPosition) {
+        traj_.reset(position_rev_, velocity_rev_s_);
+        law_.reset();
+      }
+      target_position_rev_ = cmd.position_rev;
+      target_velocity_rev_s_ = std::isfinite(cmd.velocity_rev_s) ? cmd.velocity_rev_s : T(0);
+      limits_.max_velocity_rev_s =
+          std::isnan(cmd.velocity_limit_rev_s) ? d.default_velocity_limit_rev_s : cmd.velocity_limit_rev_s;
+      limits_.max_acceleration_rev_s2 =
+          std::isnan(cmd.accel_limit_rev_s2) ? d.default_accel_limit_rev_s2 : cmd.accel_limit_rev_s2;
+    } else if (mode_ == Mode::kZeroVelocity && prev != Mode::kZeroVelocity) {
+      law_.reset();
+    }
+  }
+
+  // RT: torque from the position / impedance law (damping only in zero-velocity and timeout modes).
+  T position_torque(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
+    control::PositionInput<T> in;
+    in.position_rev = position_rev_;
+    in.velocity_rev_s = velocity_rev_s_;
+    const T current_torque_limit = current_limit_A_ * d.kt_Nm_A;
+    control::PositionGains<T> g = d.position_gains;
+    if (mode_ == Mode::kPosition) {
+      if (std::isfinite(target_position_rev_)) target_position_rev_ += target_velocity_rev_s_ * d.ts_s;
+      const auto& sp = traj_.isr_update(target_position_rev_, target_velocity_rev_s_, limits_, d.ts_s);
+      in.position_cmd_rev = sp.position_rev;
+      in.velocity_cmd_rev_s = sp.velocity_rev_s;
+      in.feedforward_Nm = cmd.feedforward_Nm;
+      in.kp_scale = cmd.kp_scale;
+      in.kd_scale = cmd.kd_scale;
+      in.max_torque_Nm = std::isnan(cmd.max_torque_Nm)
+                             ? current_torque_limit
+                             : std::fmin(std::fabs(cmd.max_torque_Nm), current_torque_limit);
+    } else {
+      in.position_cmd_rev = position_rev_;
+      in.velocity_cmd_rev_s = T(0);
+      in.kp_scale = T(0);
+      in.kd_scale = T(1);
+      g.ki_Nm_rev_s = T(0);
+      in.max_torque_Nm = current_torque_limit;
+    }
+    const auto out = law_.isr_update(g, in, d.ts_s);
+    T torque = out.torque_Nm;
+    if (out.limited) limit_ = Limit::kMaxTorque;
+    // Past the velocity limit, no torque in the direction of motion (braking is still allowed).
+    if (std::fabs(velocity_rev_s_) > d.max_velocity_rev_s && torque * velocity_rev_s_ > T(0)) {
+      torque = T(0);
+      limit_ = Limit::kVelocity;
+    }
+    torque_cmd_Nm_ = torque;
+    return torque;
+  }
+
+  // RT: dq references through the limits, then the current loop and the modulator.
+  void run_current(T id_cmd, T iq_cmd, T omega_e, const DerivedParams<T>& d) {
+    const T lim = current_limit_A_;
+    T id = id_cmd;
+    // Flux braking: bus above the threshold → d current that burns the regenerated power in the winding.
+    if (vbus_V_ > d.flux_brake_min_voltage_V) {
+      id -= (vbus_V_ - d.flux_brake_min_voltage_V) * d.inv_flux_brake_resistance_S;
+      limit_ = Limit::kFluxBraking;
+    }
+    if (d.fw_enable) {
+      const auto fw = fw_.isr_update(last_v_mag_V_, last_v_limit_V_, T(0));
+      id += fw.id_weakening_A;
+      id_fw_A_ = fw.id_weakening_A;
+      if (fw.active) limit_ = Limit::kFieldWeakening;
+    } else {
+      id_fw_A_ = T(0);
+    }
+    T id_ref = std::clamp(id, -lim, lim);
+    const T iq_lim = std::sqrt(std::fmax(lim * lim - id_ref * id_ref, T(0)));
+    T iq_ref = std::clamp(iq_cmd, -iq_lim, iq_lim);
+    if (iq_ref != iq_cmd || id_ref != id) limit_ = Limit::kCurrent;
+    if (std::isnan(iq_ref) || std::isnan(id_ref)) id_ref = iq_ref = T(0);
+    i_ref_ = {id_ref, iq_ref};
+    const auto out = current_loop_.isr_update(i_ref_, i_meas_, omega_e, vbus_V_);
+    last_v_mag_V_ = foc::magnitude(out.v_V);
+    last_v_limit_V_ = out.v_limit_V;
+    output_voltage(out.v_V, omega_e, d);
+  }
+
+  // RT: inverse Park at the angle the rotor will have mid-way through the period the duties act in.
+  void output_voltage(foc::Dq<T> v, T omega_e, const DerivedParams<T>& d) {
+    v_out_ = v;
+    const T delta = omega_e * d.ts_s * d.delay_comp_periods;
+    const T d2 = delta * delta;
+    const T sd = delta * (T(1) - d2 * (T(1) / T(6)));
+    const T cd = T(1) - d2 * (T(0.5) - d2 * (T(1) / T(24)));
+    const T s = sc_.sin * cd + sc_.cos * sd;
+    const T c = sc_.cos * cd - sc_.sin * sd;
+    const auto pwm = foc::svpwm_min_max(foc::inverse_park(v, s, c), vbus_V_);
+    PhaseDuties<T> duty{pwm.duty.a, d.invert ? pwm.duty.c : pwm.duty.b, d.invert ? pwm.duty.b : pwm.duty.c};
+    hal_.isr_set_duties(duty);
+    gates_ = Gates::kOn;
+    hal_.isr_set_gates(Gates::kOn);
+  }
+
+  void gates_off() {
+    gates_ = Gates::kOff;
+    hal_.isr_set_gates(Gates::kOff);
+  }
+
+  // RT: latch, and make the bridge safe in this same period.
+  void enter_fault(Fault f) {
+    gates_off();
+    mode_ = Mode::kFault;
+    fault_ = f;
+    fault_isr_count_ = isr_count_;
+    watchdog_periods_ = 0;
+    current_loop_.reset();
+    fw_.reset();
+    law_.reset();
+  }
+
+  void publish(const IsrTiming& timing, const AdcSample<T>& adc, const PollOutput& po,
+               const DerivedParams<T>& d) {
+    ServoStatus<T> s;
+    s.mode = mode_;
+    s.fault = fault_;
+    s.limit = limit_;
+    s.gates = static_cast<std::uint8_t>(gates_);
+    s.trajectory_complete = mode_ == Mode::kPosition && traj_.setpoint().complete;
+    s.isr_count = isr_count_;
+    s.fault_isr_count = fault_isr_count_;
+    s.isr_cycles = timing.cycles_used_last;
+    s.position_rev = position_rev_;
+    s.velocity_rev_s = velocity_rev_s_;
+    s.torque_Nm = d.kt_Nm_A * i_meas_.q;
+    s.i_d_A = i_meas_.d;
+    s.i_q_A = i_meas_.q;
+    s.i_d_ref_A = i_ref_.d;
+    s.i_q_ref_A = i_ref_.q;
+    s.v_d_V = v_out_.d;
+    s.v_q_V = v_out_.q;
+    s.vbus_V = vbus_V_;
+    s.temperature_C = adc.temperature_C;
+    s.motor_temperature_estimate_C = po.model_temperature_C;
+    s.current_limit_A = current_limit_A_;
+    s.control_position_rev = traj_.setpoint().position_rev;
+    s.control_velocity_rev_s = traj_.setpoint().velocity_rev_s;
+    s.torque_cmd_Nm = torque_cmd_Nm_;
+    s.id_field_weakening_A = id_fw_A_;
+    status_buf_.isr_publish(s);
+  }
+
+  H& hal_;
+  ServoConfig<T> config_{};
+  DoubleBuffer<DerivedParams<T>> derived_buf_{};
+  DoubleBuffer<ServoCommand<T>> cmd_buf_{};
+  DoubleBuffer<PollOutput> poll_buf_{};
+  Published<ServoStatus<T>> status_buf_{};
+
+  // Main-loop state.
+  foc::ThermalModel<T> thermal_{};
+  bool thermal_seeded_ = false;
+  T thermal_acc_s_ = T(0);
+  control::PeakCurrentLimiter<T> peak_{};
+  control::PeakCurrentConfig<T> peak_cfg_{};
+
+  // ISR state.
+  foc::CurrentLoop<T> current_loop_{};
+  foc::FieldWeakening<T> fw_{};
+  control::EncoderPll<T> pll_{};
+  control::TrajectoryLimiter<T> traj_{};
+  control::TrajectoryLimits<T> limits_{};
+  control::PositionLaw<T> law_{};
+  bool pll_started_ = false;
+  Mode mode_ = Mode::kStopped;
+  Fault fault_ = Fault::kNone;
+  Limit limit_ = Limit::kNone;
+  Gates gates_ = Gates::kOff;
+  std::uint32_t isr_count_ = 0;
+  std::uint32_t fault_isr_count_ = 0;
+  std::uint32_t last_command_isr_ = 0;
+  std::uint32_t watchdog_periods_ = 0;
+  T theta_e_rad_ = T(0);
+  foc::SinCos<T> sc_{T(0), T(1)};
+  foc::Dq<T> i_meas_{};
+  foc::Dq<T> i_ref_{};
+  foc::Dq<T> v_out_{};
+  T vbus_V_ = T(0);
+  T position_rev_ = T(0);
+  T velocity_rev_s_ = T(0);
+  T target_position_rev_ = T(0);
+  T target_velocity_rev_s_ = T(0);
+  T current_limit_A_ = T(0);
+  T torque_cmd_Nm_ = T(0);
+  T id_fw_A_ = T(0);
+  T last_v_mag_V_ = T(0);
+  T last_v_limit_V_ = T(1);
+};
+
+}  // namespace focrt::fw
