@@ -192,3 +192,39 @@ TEST(Inverter, RectifiedPowerBalancesMechanicalInput) {
   EXPECT_LT(e_bus, e_mech);
   EXPECT_NEAR(e_term + e_cu, e_mech, 0.01 * e_mech);  // terminal power out = mechanical in - copper
 }
+
+TEST(Inverter, FloatingLegCarriesNoCurrentWhileTheOtherTwoDriveDc) {
+  const auto p = fixed_r(fm::x4114_class<double>());
+  fm::Pmsm<double> m(p);
+  m.lock_speed(0.0);
+  m.set_state({0.0, 8.0, 0.0, 0.2, 0});  // phase c carries current when its leg is released
+  fm::Inverter<double> inv;
+  const fm::Inverter<double>::LegMask legs{true, true, false};
+  for (int k = 0; k < 2000; ++k)
+    inv.step(m, {0.52, 0.48, 0.5}, fm::GateState::kEnabled, 24.0, 0.0, kTs, 8, legs);
+  const auto i = m.current_abc();
+  // Two phases in series across 0.04 * 24 V: i_a = -i_b = V / (2 R), phase c open.
+  EXPECT_NEAR(i.a, 0.04 * 24.0 / (2.0 * p.resistance_ohm), 1e-6);
+  EXPECT_NEAR(i.b, -i.a, 1e-9);
+  EXPECT_NEAR(i.c, 0.0, 1e-9);
+  EXPECT_TRUE(inv.phase_open()[2]);
+}
+
+TEST(Inverter, ReleasedLegFreewheelsItsCurrentThroughADiodeToZero) {
+  const auto p = fixed_r(fm::x4114_class<double>());
+  fm::Pmsm<double> m(p);
+  m.lock_speed(0.0);
+  m.set_state({-10.0, 0.0, 0.0, 0.0, 0});  // i_a = -10, i_b = i_c = +5
+  fm::Inverter<double> inv;
+  const fm::Inverter<double>::LegMask legs{true, true, false};
+  const auto out = inv.step(m, {0.5, 0.5, 0.5}, fm::GateState::kEnabled, 24.0, 0.0, 2e-6, 2, legs);
+  // i_c > 0 flows through the low-side diode: phase c pole sits at -Vf while it conducts.
+  EXPECT_LT(out.pole_V.c, 0.0);
+  int k = 0;
+  while (!inv.phase_open()[2] && k < 100) {
+    inv.step(m, {0.5, 0.5, 0.5}, fm::GateState::kEnabled, 24.0, 0.0, kTs, 8, legs);
+    ++k;
+  }
+  EXPECT_LT(k, 100);
+  EXPECT_NEAR(m.current_abc().c, 0.0, 1e-9);
+}

@@ -48,11 +48,14 @@ class MotorPlant {
 
   // Advances one PWM period with these duties (held for the whole period) and gate state. vbus_V is the bus
   // the supply presents unless a bus override is active.
+  // leg_enabled false releases that leg (both switches off) while the others switch, as six-step does.
   const InverterOutputs<T>& step_pwm_period(const Abc<T>& duties, GateState gates, T vbus_V, T load_torque_Nm,
-                                            int substeps) {
+                                            int substeps,
+                                            typename Inverter<T>::LegMask leg_enabled = {true, true, true}) {
     vbus_V_ = bus_override_V_ ? *bus_override_V_ : vbus_V;
     gates_ = gates;
-    last_ = inverter_.step(motor_, duties, gates, vbus_V_, load_torque_Nm, pwm_period_s(), substeps);
+    last_ =
+        inverter_.step(motor_, duties, gates, vbus_V_, load_torque_Nm, pwm_period_s(), substeps, leg_enabled);
     if (short_ && gates == GateState::kEnabled) {
       // Stiff legs: the short carries (v_x0 - v_y0) / R between the two legs and does not change the
       // motor's terminal voltages; the supply delivers the extra power it dissipates.
