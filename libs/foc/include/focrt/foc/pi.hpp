@@ -15,8 +15,8 @@
 namespace focrt::foc {
 
 enum class AntiWindup {
-  kNone,             // integrate always (windup demonstrable; for comparison only)
-  kConditional,      // freeze the integrator while saturated and the error would drive further into the limit
+  kNone,         // integrate always (windup demonstrable; for comparison only)
+  kConditional,  // freeze the integrator while the output is at a limit and the error pushes further into it
   kBackCalculation,  // I += Ki*Ts*e + Kaw*Ts*(u_clamped - u_unclamped)
 };
 
@@ -62,29 +62,24 @@ class Pi {
   T isr_update(T error, T feed_forward) {
     const T lo = config_.out_min;
     const T hi = config_.out_max;
+    // A corrupt feed-forward (e.g. NaN speed) must not reach the output or the integrator.
+    if (!std::isfinite(feed_forward)) feed_forward = T(0);
     if (!std::isfinite(error)) {
       last_unclamped_ = feed_forward;
-      last_output_ = std::clamp(feed_forward, lo, hi);
+      last_output_ = clamp_to(feed_forward, lo, hi);
       saturated_ = last_output_ != last_unclamped_;
       return last_output_;
     }
     const T p_term = config_.kp * error;
     T integrator = integrator_ + config_.ki * config_.ts_s * error;
-    T unclamped = p_term + integrator + feed_forward;
-    switch (config_.anti_windup) {
-      case AntiWindup::kNone:
-        break;
-      case AntiWindup::kConditional:
-        // Integrating is allowed when it moves the output back towards the range.
-        if ((unclamped > hi && error > T(0)) || (unclamped < lo && error < T(0))) {
-          integrator = integrator_;
-          unclamped = p_term + integrator + feed_forward;
-        }
-        break;
-      case AntiWindup::kBackCalculation:
-        break;
+    if (config_.anti_windup == AntiWindup::kConditional) {
+      // Judged on the output before this step's integration, so the output can still reach the limit;
+      // integrating is always allowed when it moves the output back into range.
+      const T before = p_term + integrator_ + feed_forward;
+      if ((before >= hi && error > T(0)) || (before <= lo && error < T(0))) integrator = integrator_;
     }
-    const T output = std::clamp(unclamped, lo, hi);
+    const T unclamped = p_term + integrator + feed_forward;
+    const T output = clamp_to(unclamped, lo, hi);
     if (config_.anti_windup == AntiWindup::kBackCalculation) {
       integrator += config_.kaw_1_s * config_.ts_s * (output - unclamped);
     }
@@ -114,6 +109,9 @@ class Pi {
   [[nodiscard]] T unclamped_output() const { return last_unclamped_; }
 
  private:
+  // min/max rather than std::clamp: inverted limits (lo > hi) must give a defined result (hi), not UB.
+  static T clamp_to(T x, T lo, T hi) { return std::min(std::max(x, lo), hi); }
+
   PiConfig<T> config_{};
   T integrator_{};
   T last_output_{};
@@ -133,9 +131,9 @@ class PiVelocity {
 
   // RT: one sample.
   T isr_update(T error) {
-    if (!std::isfinite(error)) return std::clamp(u_prev_, config_.out_min, config_.out_max);
+    if (!std::isfinite(error)) return std::min(std::max(u_prev_, config_.out_min), config_.out_max);
     const T u = u_prev_ + config_.kp * (error - e_prev_) + config_.ki * config_.ts_s * error;
-    const T output = std::clamp(u, config_.out_min, config_.out_max);
+    const T output = std::min(std::max(u, config_.out_min), config_.out_max);
     saturated_ = output != u;
     u_prev_ = clamp_state_ ? output : u;
     e_prev_ = error;

@@ -8,6 +8,7 @@
 // sample-and-PWM delay; see docs/seed-discrepancies.md).
 #pragma once
 
+#include <cmath>
 #include <optional>
 
 #include "focrt/foc/constants.hpp"
@@ -45,6 +46,70 @@ template <typename T>
 template <typename T>
 [[nodiscard]] inline T current_loop_bandwidth_Hz(T kp, T inductance_H) {
   return kp / (kTwoPi<T> * inductance_H);
+}
+
+// Closed-loop gain |I/I_ref| at frequency f of the SAMPLED current loop as the ISR runs it: plant
+// 1/(R + sL) driven through a zero-order hold (per-period average voltage) at period ts, i[n+1] =
+// a i[n] + b v[n] with a = exp(-R ts/L), b = (1 - a)/R; delay_periods whole periods between sampling the
+// current and applying the voltage it produced (0: applied at once; 1: latched at the next PWM update,
+// the usual ISR); PI as focrt::foc::Pi computes it (backward Euler: C(z) = kp + ki ts z/(z - 1)).
+// Not RT (complex arithmetic, exp, cos, sin).
+template <typename T>
+[[nodiscard]] inline T sampled_current_loop_gain(T kp, T ki, T inductance_H, T resistance_ohm, T ts_s,
+                                                 int delay_periods, T frequency_Hz) {
+  struct C {
+    T re, im;
+  };
+  auto mul = [](C x, C y) { return C{x.re * y.re - x.im * y.im, x.re * y.im + x.im * y.re}; };
+  auto div = [](C x, C y) {
+    const T d = y.re * y.re + y.im * y.im;
+    return C{(x.re * y.re + x.im * y.im) / d, (x.im * y.re - x.re * y.im) / d};
+  };
+  const T a = std::exp(-resistance_ohm * ts_s / inductance_H);
+  const T b = (T(1) - a) / resistance_ohm;
+  const T w = kTwoPi<T> * frequency_Hz * ts_s;
+  const C z{std::cos(w), std::sin(w)};
+  const C plant = div(C{b, T(0)}, C{z.re - a, z.im});
+  const C integ = div(C{ki * ts_s * z.re, ki * ts_s * z.im}, C{z.re - T(1), z.im});
+  C open = mul(C{kp + integ.re, integ.im}, plant);
+  const C z_inv{z.re, -z.im};
+  for (int k = 0; k < delay_periods; ++k) open = mul(open, z_inv);
+  const C closed = div(open, C{T(1) + open.re, open.im});
+  return std::sqrt(closed.re * closed.re + closed.im * closed.im);
+}
+
+// Gains that put the -3 dB point of the SAMPLED loop (sampled_current_loop_gain) exactly at f: the zero
+// still cancels the plant pole (ki/kp = R/L) and kp = g * 2 pi f L with g found by bisection. At 40 kHz
+// and f = 2 kHz, g is about 0.86 with no delay and about 0.64 with one period of delay (the
+// continuous-time design kp = 2 pi f L would give a -3 dB bandwidth of about 1.26 f and 2.4 f). Empty
+// if the plant or rate is invalid or no stable gain reaches f. Not RT.
+template <typename T>
+[[nodiscard]] inline std::optional<PiGains<T>> current_pi_gains_for_sampled_bandwidth(T inductance_H,
+                                                                                      T resistance_ohm,
+                                                                                      T bandwidth_Hz, T ts_s,
+                                                                                      int delay_periods) {
+  const auto nominal = current_pi_gains_from_bandwidth(inductance_H, resistance_ohm, bandwidth_Hz);
+  if (!nominal || !(ts_s > T(0)) || delay_periods < 0 || !(bandwidth_Hz < T(0.25) / ts_s))
+    return std::nullopt;
+  const T target = T(1) / std::sqrt(T(2));
+  auto gain_at = [&](T g) {
+    return sampled_current_loop_gain(g * nominal->kp, g * nominal->ki, inductance_H, resistance_ohm, ts_s,
+                                     delay_periods, bandwidth_Hz);
+  };
+  // |T(f)| rises with g from 0; search where it crosses 1/sqrt(2), below the gain where it peaks.
+  T lo = T(0);
+  T hi = T(0.05);
+  while (gain_at(hi) < target) {
+    lo = hi;
+    hi *= T(1.25);
+    if (hi > T(4)) return std::nullopt;
+  }
+  for (int it = 0; it < 60; ++it) {
+    const T mid = T(0.5) * (lo + hi);
+    (gain_at(mid) < target ? lo : hi) = mid;
+  }
+  const T g = T(0.5) * (lo + hi);
+  return PiGains<T>{g * nominal->kp, g * nominal->ki};
 }
 
 // Speed loop on the rigid-body plant omega_m(s)/iq(s) = Kt/(J s) (friction neglected). The PI output is

@@ -1,0 +1,132 @@
+#include "focrt/foc/pi_design.hpp"
+
+#include <complex>
+
+#include "foc_test_util.hpp"
+#include "focrt/foc/pi.hpp"
+
+namespace focrt::foc {
+namespace {
+
+template <typename T>
+class PiDesignTest : public ::testing::Test {};
+TYPED_TEST_SUITE(PiDesignTest, test::Scalars);
+
+constexpr double kR = 0.1, kL = 30e-6, kF = 2000.0;
+
+// Continuous closed loop C(s) P(s) / (1 + C(s) P(s)), P = 1/(R + sL), C = kp + ki/s, written out here.
+double continuous_closed_loop_gain(double kp, double ki, double f) {
+  const std::complex<double> s(0.0, 2.0 * test::kPiD * f);
+  const std::complex<double> open = (kp + ki / s) / (kR + s * kL);
+  return std::abs(open / (1.0 + open));
+}
+
+TYPED_TEST(PiDesignTest, BandwidthGainsGiveMinus3dBAtDesignFrequencyOnRlPlant) {
+  using T = TypeParam;
+  const auto g = current_pi_gains_from_bandwidth(T(kL), T(kR), T(kF));
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(continuous_closed_loop_gain(g->kp, g->ki, kF), 1.0 / std::sqrt(2.0), 1e-5);
+  // Pole-zero cancellation: the closed loop is exactly first order, |T| = 1/sqrt(1 + (f/fc)^2).
+  for (const double f : {100.0, 1000.0, 5000.0, 20000.0}) {
+    EXPECT_NEAR(continuous_closed_loop_gain(g->kp, g->ki, f), 1.0 / std::sqrt(1.0 + (f / kF) * (f / kF)),
+                1e-5);
+  }
+  EXPECT_NEAR(current_loop_bandwidth_Hz(g->kp, T(kL)), T(kF), T(kF) * T(1e-5));
+}
+
+TYPED_TEST(PiDesignTest, SeedHalfTauGainsGiveHalfTheBandwidth) {
+  using T = TypeParam;
+  const auto g = current_pi_gains_seed_half_tau(T(kL), T(kR), T(kF));
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(continuous_closed_loop_gain(g->kp, g->ki, kF / 2.0), 1.0 / std::sqrt(2.0), 1e-5);
+  EXPECT_NEAR(continuous_closed_loop_gain(g->kp, g->ki, kF), 1.0 / std::sqrt(5.0), 1e-5);
+}
+
+TYPED_TEST(PiDesignTest, InvalidPlantGivesNoGains) {
+  using T = TypeParam;
+  EXPECT_FALSE(current_pi_gains_from_bandwidth(T(0), T(kR), T(kF)).has_value());
+  EXPECT_FALSE(current_pi_gains_from_bandwidth(T(kL), T(-1), T(kF)).has_value());
+  EXPECT_FALSE(
+      current_pi_gains_from_bandwidth(T(kL), T(kR), std::numeric_limits<T>::quiet_NaN()).has_value());
+  EXPECT_FALSE(speed_pi_gains_from_bandwidth(T(1e-5), T(0), T(20)).has_value());
+}
+
+// Drive the sampled loop (our Pi, an exactly discretised RL plant, a chosen delay) with a sinusoidal
+// reference at f and measure the steady amplitude ratio: independent of sampled_current_loop_gain().
+template <typename T>
+double simulated_gain_at(const PiGains<T>& g, double ts, int delay, double f) {
+  PiConfig<T> c;
+  c.kp = g.kp;
+  c.ki = g.ki;
+  c.ts_s = T(ts);
+  c.anti_windup = AntiWindup::kNone;
+  Pi<T> pi(c);
+  const double a = std::exp(-kR * ts / kL), b = (1.0 - a) / kR;
+  double i = 0.0, v_hist[4] = {0, 0, 0, 0}, peak = 0.0;
+  const int n_period = static_cast<int>(std::lround(1.0 / (f * ts)));
+  for (int n = 0; n < 40 * n_period; ++n) {
+    const double ref = std::sin(2.0 * test::kPiD * f * n * ts);
+    const double u = static_cast<double>(pi.isr_update(T(ref - i)));
+    for (int k = 3; k > 0; --k) v_hist[k] = v_hist[k - 1];
+    v_hist[0] = u;
+    i = a * i + b * v_hist[delay];
+    if (n >= 30 * n_period) peak = std::max(peak, std::abs(i));
+  }
+  return peak;
+}
+
+TYPED_TEST(PiDesignTest, SampledGainModelMatchesSimulatedLoop) {
+  using T = TypeParam;
+  const double ts = 1.0 / 40000.0;
+  const auto g = current_pi_gains_from_bandwidth(T(kL), T(kR), T(kF));
+  for (const int delay : {0, 1}) {
+    // 40 kHz / 2 kHz = 20 samples per period: the sampled peak undershoots the true peak by at most
+    // 1 - cos(pi/20) = 1.2 %.
+    const double model = sampled_current_loop_gain(double(g->kp), double(g->ki), kL, kR, ts, delay, kF);
+    EXPECT_NEAR(simulated_gain_at<T>(*g, ts, delay, kF), model, 0.015 * model) << delay;
+  }
+}
+
+TYPED_TEST(PiDesignTest, SampledDesignPutsMinus3dBAtDesignFrequency) {
+  using T = TypeParam;
+  for (const double fs : {20000.0, 30000.0, 40000.0}) {
+    for (const int delay : {0, 1}) {
+      const auto g = current_pi_gains_for_sampled_bandwidth(T(kL), T(kR), T(kF), T(1.0 / fs), delay);
+      ASSERT_TRUE(g.has_value());
+      EXPECT_NEAR(simulated_gain_at<T>(*g, 1.0 / fs, delay, kF), 1.0 / std::sqrt(2.0), 0.02)
+          << fs << " " << delay;
+      EXPECT_NEAR(double(g->ki / g->kp), kR / kL, 1e-3 * kR / kL);  // zero still cancels the plant pole
+    }
+  }
+}
+
+// What the delay does to the continuous design kp = 2 pi f L at 40 kHz (documented in
+// docs/seed-discrepancies.md): -3 dB moves to about 1.26 f with no delay and 2.4 f with one period.
+TYPED_TEST(PiDesignTest, ContinuousDesignOnSampledLoopOvershootsBandwidth) {
+  using T = TypeParam;
+  const double ts = 1.0 / 40000.0;
+  const auto g = current_pi_gains_from_bandwidth(T(kL), T(kR), T(kF));
+  auto bw = [&](int delay) {
+    double f = 100.0;
+    while (sampled_current_loop_gain(double(g->kp), double(g->ki), kL, kR, ts, delay, f) >=
+           1.0 / std::sqrt(2.0)) {
+      f *= 1.001;
+    }
+    return f;
+  };
+  EXPECT_NEAR(bw(0) / kF, 1.26, 0.03);
+  EXPECT_NEAR(bw(1) / kF, 2.40, 0.05);
+}
+
+// Rigid body omega/iq = Kt/(J s): the proportional part crosses over at the design frequency.
+TYPED_TEST(PiDesignTest, SpeedGainsCrossOverAtDesignFrequency) {
+  using T = TypeParam;
+  const double j = 2e-5, kt = 0.06, f = 50.0;
+  const auto g = speed_pi_gains_from_bandwidth(T(j), T(kt), T(f));
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(double(g->kp) * kt / (j * 2.0 * test::kPiD * f), 1.0, 1e-5);
+  EXPECT_NEAR(double(g->ki / g->kp), 2.0 * test::kPiD * f / 4.0, 1e-3);
+}
+
+}  // namespace
+}  // namespace focrt::foc
