@@ -1,0 +1,9 @@
+focrt_add_gtest(NAME test_telemetry_convert LABEL unit
+  SOURCES test_convert.cpp
+  LIBS focrt::telemetry focrt::alloc_guard)
+focrt_add_gtest(NAME test_telemetry_record_file LABEL unit
+  SOURCES test_record_file.cpp
+  LIBS focrt::telemetry)
+focrt_add_gtest(NAME test_telemetry_qos LABEL unit TIMEOUT 60
+  SOURCES test_qos.cpp
+  LIBS focrt::telemetry)
