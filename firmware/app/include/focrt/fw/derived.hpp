@@ -18,9 +18,15 @@
 
 namespace focrt::fw {
 
+// Sample-to-effect delay of the current loop: the duties computed from a sample at the start of period k
+// act during period k+1, centred 1.5 periods after the sample.
+template <typename T>
+inline constexpr T kLoopDelayPeriods = T(1.5);
+
 template <typename T>
 struct DerivedParams {
   T ts_s = T(0);
+  T current_crossover_Hz = T(0);  // open-loop crossover the PI gains were designed for
   T pwm_rate_Hz = T(0);
   foc::CurrentLoopConfig<T> current_loop{};
   foc::FieldWeakeningConfig<T> field_weakening{};
@@ -70,9 +76,17 @@ template <typename T>
   d.kt_Nm_A = foc::torque_constant_Nm_A(d.pole_pairs, d.flux_linkage_Wb);
   d.inv_kt_A_Nm = T(1) / d.kt_Nm_A;
   d.rev_s_to_rad_s_e = T(2) * foc::kPi<T> * d.pole_pairs_f;
+  // The loop has the sampling + PWM delay of kLoopDelayPeriods in it: L(s) = (ωc/s)·e^(−s·Td). Its
+  // closed-loop |T|² = a²/(1 − 2a·sin φ + a²), a = ωc/ω, φ = ω·Td; |T| = 1/√2 at ω = 2π·bw gives
+  // a = √(1 + sin²φ) − sin φ. Designing the pole-cancelling PI for crossover a·bw (instead of bw) makes
+  // the −3 dB bandwidth the configured one (without it, 1 kHz at 40 kHz would measure ≈ 1.36 kHz).
+  const T phi = T(2) * foc::kPi<T> * c.current_bw_Hz * kLoopDelayPeriods<T> * d.ts_s;
+  const T sphi = std::sin(phi);
+  const T a = std::sqrt(T(1) + sphi * sphi) - sphi;
+  d.current_crossover_Hz = a * c.current_bw_Hz;
   auto cl = foc::current_loop_config_from_bandwidth(c.motor_resistance_ohm, c.motor_inductance_H,
                                                     c.motor_inductance_H, d.flux_linkage_Wb, d.ts_s,
-                                                    c.current_bw_Hz);
+                                                    d.current_crossover_Hz);
   if (!cl) return std::nullopt;
   if (!std::isnan(c.pid_dq_kp_V_A)) cl->kp_d = cl->kp_q = c.pid_dq_kp_V_A;
   if (!std::isnan(c.pid_dq_ki_V_A_s)) cl->ki_d = cl->ki_q = c.pid_dq_ki_V_A_s;

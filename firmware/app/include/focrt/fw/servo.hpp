@@ -40,7 +40,8 @@ class Servo {
  public:
   // Main loop → ISR, refreshed by poll().
   struct PollOutput {
-    T current_limit_A = T(0);  // I²t budget × thermal-model derating
+    T current_limit_A = T(0);  // I²t budget (continuous .. peak)
+    T model_derate = T(1);     // thermal-model derating scale
     T model_temperature_C = T(0);
     bool model_over_temperature = false;
   };
@@ -125,6 +126,8 @@ class Servo {
         const T e = d.pole_pairs_f * sign * (pll_.counts_to_rev(enc.count) - d.encoder_offset_rev);
         theta_e_rad_ = foc::kTwoPi<T> * (e - std::floor(e));
       }
+    } else {
+      pll_started_ = false;  // re-acquire from the first good sample after a loss
     }
     encoder_ok = encoder_ok && pll_started_;
     const T sign = d.invert ? T(-1) : T(1);
@@ -175,11 +178,12 @@ class Servo {
       }
     }
 
-    // Current limit: I²t budget and model derating from the main loop, measured-temperature derating here.
-    current_limit_A_ =
-        po.current_limit_A *
-        foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C);
-    limit_ = current_limit_A_ < po.current_limit_A ? Limit::kMotorTemperature : Limit::kNone;
+    // Current limit: the I²t budget, derated by the worse of the thermal model and the measured temperature.
+    const T derate = std::fmin(
+        po.model_derate,
+        foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C));
+    current_limit_A_ = po.current_limit_A * derate;
+    limit_ = derate < T(1) ? Limit::kMotorTemperature : Limit::kNone;
     i_ref_ = {T(0), T(0)};
     v_out_ = {T(0), T(0)};
     torque_cmd_Nm_ = T(0);
@@ -237,8 +241,8 @@ class Servo {
 
   void push_poll_output() {
     PollOutput po;
-    po.current_limit_A =
-        (peak_.limit_A() > T(0) ? peak_.limit_A() : peak_cfg_.peak_A) * thermal_.derate_scale();
+    po.current_limit_A = peak_.limit_A() > T(0) ? peak_.limit_A() : peak_cfg_.peak_A;
+    po.model_derate = thermal_.derate_scale();
     po.model_temperature_C = thermal_.temperature_C();
     po.model_over_temperature = thermal_seeded_ && thermal_.temperature_C() >= config_.fault_temperature_C;
     poll_buf_.write(po);

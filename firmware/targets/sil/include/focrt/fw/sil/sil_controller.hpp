@@ -32,6 +32,8 @@ class SilController {
                 const SilOptions<T>& opt = {})
       : plant_(plant_cfg), hal_(plant_), servo_(hal_), opt_(opt) {
     configured_ = servo_.configure(servo_cfg);
+    // Power-up: one period with the gates off so the bus is live before the first ISR samples it.
+    plant_.step_pwm_period(hal_.applied_duty(), motor::GateState::kDisabled, opt_.vbus_V, T(0), 1);
     const T div = plant_cfg.pwm_frequency_Hz / opt.main_loop_rate_Hz;
     poll_divider_ = div < T(1) ? 1u : static_cast<std::uint32_t>(div + T(0.5));
     poll_dt_s_ = T(poll_divider_) / plant_cfg.pwm_frequency_Hz;
