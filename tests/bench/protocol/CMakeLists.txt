@@ -1,0 +1,6 @@
+if(NOT TARGET benchmark::benchmark)
+  message(STATUS "Google Benchmark not found: bench_protocol not built")
+  return()
+endif()
+focrt_add_bench(NAME bench_protocol SOURCES bench_protocol.cpp
+                LIBS focrt::protocol benchmark::benchmark benchmark::benchmark_main)
