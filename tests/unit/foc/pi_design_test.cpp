@@ -118,6 +118,41 @@ TYPED_TEST(PiDesignTest, ContinuousDesignOnSampledLoopOvershootsBandwidth) {
   EXPECT_NEAR(bw(1) / kF, 2.40, 0.05);
 }
 
+template <typename T>
+double step_overshoot(const PiGains<T>& g, double ts, int delay) {
+  PiConfig<T> c;
+  c.kp = g.kp;
+  c.ki = g.ki;
+  c.ts_s = T(ts);
+  c.anti_windup = AntiWindup::kNone;
+  Pi<T> pi(c);
+  const double a = std::exp(-kR * ts / kL), b = (1.0 - a) / kR;
+  double i = 0.0, v_hist[4] = {0, 0, 0, 0}, peak = 0.0;
+  for (int n = 0; n < 4000; ++n) {
+    const double u = static_cast<double>(pi.isr_update(T(1.0 - i)));
+    for (int k = 3; k > 0; --k) v_hist[k] = v_hist[k - 1];
+    v_hist[0] = u;
+    i = a * i + b * v_hist[delay];
+    peak = std::max(peak, i);
+  }
+  return peak - 1.0;
+}
+
+// With one period of delay the continuous design rings: ~2.5 % overshoot at 40 kHz, ~17 % at 30 kHz
+// (f = 2 kHz); the sampled design, with lower kp, does not overshoot measurably.
+TYPED_TEST(PiDesignTest, DelayMakesContinuousDesignOvershootButNotSampledDesign) {
+  using T = TypeParam;
+  const auto continuous = *current_pi_gains_from_bandwidth(T(kL), T(kR), T(kF));
+  const double os40 = step_overshoot<T>(continuous, 1.0 / 40000.0, 1);
+  EXPECT_GT(os40, 0.015);
+  EXPECT_LT(os40, 0.035);
+  EXPECT_GT(step_overshoot<T>(continuous, 1.0 / 30000.0, 1), 0.10);
+  for (const double fs : {30000.0, 40000.0}) {
+    const auto sampled = *current_pi_gains_for_sampled_bandwidth(T(kL), T(kR), T(kF), T(1.0 / fs), 1);
+    EXPECT_LT(step_overshoot<T>(sampled, 1.0 / fs, 1), 0.005) << fs;
+  }
+}
+
 // Rigid body omega/iq = Kt/(J s): the proportional part crosses over at the design frequency.
 TYPED_TEST(PiDesignTest, SpeedGainsCrossOverAtDesignFrequency) {
   using T = TypeParam;

@@ -80,7 +80,7 @@ template <typename T>
 
 // Gains that put the -3 dB point of the SAMPLED loop (sampled_current_loop_gain) exactly at f: the zero
 // still cancels the plant pole (ki/kp = R/L) and kp = g * 2 pi f L with g found by bisection. At 40 kHz
-// and f = 2 kHz, g is about 0.86 with no delay and about 0.64 with one period of delay (the
+// and f = 2 kHz, g is about 0.83 with no delay and about 0.62 with one period of delay (the
 // continuous-time design kp = 2 pi f L would give a -3 dB bandwidth of about 1.26 f and 2.4 f). Empty
 // if the plant or rate is invalid or no stable gain reaches f. Not RT.
 template <typename T>
