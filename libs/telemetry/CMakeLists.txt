@@ -27,6 +27,7 @@ add_library(focrt_telemetry STATIC
   src/echo.cpp
   src/record.cpp
   src/plot.cpp
+  src/bridge.cpp
 )
 add_library(focrt::telemetry ALIAS focrt_telemetry)
 target_include_directories(focrt_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

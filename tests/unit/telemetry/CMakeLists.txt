@@ -7,3 +7,6 @@ focrt_add_gtest(NAME test_telemetry_record_file LABEL unit
 focrt_add_gtest(NAME test_telemetry_qos LABEL unit TIMEOUT 60
   SOURCES test_qos.cpp
   LIBS focrt::telemetry)
+focrt_add_gtest(NAME test_telemetry_bridge LABEL unit TIMEOUT 60
+  SOURCES test_bridge.cpp
+  LIBS focrt::telemetry)
