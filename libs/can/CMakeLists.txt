@@ -1,11 +1,15 @@
 # libs/can (host only): the bus interface, the shared-memory SimBus, the SocketCAN backend, bit timing and
 # candump logs.
-add_library(focrt_can STATIC
-  src/bit_timing.cpp
-  src/candump.cpp
-  src/frame.cpp
-  src/sim_bus.cpp
-  src/socket_can.cpp)
+set(focrt_can_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/bit_timing.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/candump.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/frame.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim_bus.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/socket_can.cpp)
+add_library(focrt_can STATIC ${focrt_can_sources})
+# The SocketCAN test that boots in QEMU is one static, unsanitised executable built from these sources.
+set_property(GLOBAL PROPERTY FOCRT_CAN_SOURCES ${focrt_can_sources})
+set_property(GLOBAL PROPERTY FOCRT_CAN_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_library(focrt::can ALIAS focrt_can)
 target_include_directories(focrt_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(focrt_can PUBLIC cxx_std_20)

@@ -107,13 +107,12 @@ bool SocketCan::kernel_supports_can() {
   return true;
 }
 
-std::string SocketCan::create_vcan(const std::string& name) {
+std::string SocketCan::create_vcan(const std::string& name, std::uint32_t mtu) {
   if (name.size() >= IFNAMSIZ) return "interface name too long: " + name;
   {
     NetlinkRequest req(RTM_NEWLINK, NLM_F_CREATE | NLM_F_EXCL);
     req.info()->ifi_family = AF_UNSPEC;
     req.add(IFLA_IFNAME, name.c_str(), name.size() + 1);
-    const std::uint32_t mtu = CANFD_MTU;
     req.add(IFLA_MTU, &mtu, sizeof(mtu));
     rtattr* linkinfo = req.add(IFLA_LINKINFO, nullptr, 0);
     req.add(IFLA_INFO_KIND, "vcan", 4);

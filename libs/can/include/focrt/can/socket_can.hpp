@@ -32,9 +32,9 @@ class SocketCan final : public Bus {
   [[nodiscard]] static SocketCanOpen open(const SocketCanConfig& config);
   // True when this kernel offers PF_CAN raw sockets (false on kernels built without CAN).
   [[nodiscard]] static bool kernel_supports_can();
-  // Creates a vcan interface with MTU 72 and sets it up (rtnetlink; needs CAP_NET_ADMIN). Empty on success,
-  // otherwise the reason.
-  [[nodiscard]] static std::string create_vcan(const std::string& name);
+  // Creates a vcan interface with this MTU (72: CAN-FD, 16: classic) and sets it up (rtnetlink; needs
+  // CAP_NET_ADMIN). An existing interface of that name is only set up. Empty on success, else the reason.
+  [[nodiscard]] static std::string create_vcan(const std::string& name, std::uint32_t mtu = 72);
 
   ~SocketCan() override;
 
