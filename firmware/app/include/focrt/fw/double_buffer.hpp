@@ -46,14 +46,22 @@ class DoubleBuffer {
 template <class X>
 class Published {
  public:
-  // RT.
-  void isr_publish(const X& x) {
+  // RT: fill the value in place between isr_begin() and isr_end() (no copy in the ISR).
+  X& isr_begin() {
     __atomic_store_n(&seq_, seq_ + 1, __ATOMIC_RELEASE);
     __atomic_signal_fence(__ATOMIC_SEQ_CST);
-    value_ = x;
+    return value_;
+  }
+  void isr_end() {
     __atomic_signal_fence(__ATOMIC_SEQ_CST);
     __atomic_store_n(&seq_, seq_ + 1, __ATOMIC_RELEASE);
   }
+  // RT: publish a whole value.
+  void isr_publish(const X& x) {
+    isr_begin() = x;
+    isr_end();
+  }
+
   // Main loop: a consistent copy.
   X read() const {
     X out;

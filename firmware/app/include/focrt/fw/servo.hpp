@@ -18,6 +18,7 @@
 #include "focrt/control/encoder_pll.hpp"
 #include "focrt/control/peak_current_limiter.hpp"
 #include "focrt/control/position_law.hpp"
+#include "focrt/control/scalar.hpp"
 #include "focrt/control/trajectory.hpp"
 #include "focrt/foc/current_loop.hpp"
 #include "focrt/foc/fast_trig.hpp"
@@ -124,7 +125,7 @@ class Servo {
       if (encoder_ok) {
         const T sign = d.invert ? T(-1) : T(1);
         const T e = d.pole_pairs_f * sign * (pll_.counts_to_rev(enc.count) - d.encoder_offset_rev);
-        theta_e_rad_ = foc::kTwoPi<T> * (e - std::floor(e));
+        theta_e_rad_ = foc::kTwoPi<T> * (e - control::floor_small(e));
       }
     } else {
       pll_started_ = false;  // re-acquire from the first good sample after a loss
@@ -148,8 +149,8 @@ class Servo {
     // Safety, whenever the gates may be on. Order = seed §14 hierarchy.
     if (is_active(mode_)) {
       Fault f = Fault::kNone;
-      const T i_peak = std::fmax(std::fabs(ia), std::fmax(std::fabs(ib), std::fabs(ic)));
-      if (!(i_peak <= d.trip_A)) {
+      // Each phase compared on its own so a NaN sample trips too (the comparator model).
+      if (!(std::fabs(ia) <= d.trip_A && std::fabs(ib) <= d.trip_A && std::fabs(ic) <= d.trip_A)) {
         f = Fault::kMotorDriver;
       } else if (adc.temperature_C >= d.fault_temperature_C || po.model_over_temperature) {
         f = Fault::kOverTemperature;
@@ -179,7 +180,7 @@ class Servo {
     }
 
     // Current limit: the I²t budget, derated by the worse of the thermal model and the measured temperature.
-    const T derate = std::fmin(
+    const T derate = control::min_of(
         po.model_derate,
         foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C));
     current_limit_A_ = po.current_limit_A * derate;
@@ -313,7 +314,7 @@ class Servo {
       in.kd_scale = cmd.kd_scale;
       in.max_torque_Nm = std::isnan(cmd.max_torque_Nm)
                              ? current_torque_limit
-                             : std::fmin(std::fabs(cmd.max_torque_Nm), current_torque_limit);
+                             : control::min_of(std::fabs(cmd.max_torque_Nm), current_torque_limit);
     } else {
       in.position_cmd_rev = position_rev_;
       in.velocity_cmd_rev_s = T(0);
@@ -352,7 +353,7 @@ class Servo {
       id_fw_A_ = T(0);
     }
     T id_ref = std::clamp(id, -lim, lim);
-    const T iq_lim = std::sqrt(std::fmax(lim * lim - id_ref * id_ref, T(0)));
+    const T iq_lim = std::sqrt(control::max_of(lim * lim - id_ref * id_ref, T(0)));
     T iq_ref = std::clamp(iq_cmd, -iq_lim, iq_lim);
     if (iq_ref != iq_cmd || id_ref != id) limit_ = Limit::kCurrent;
     if (std::isnan(iq_ref) || std::isnan(id_ref)) id_ref = iq_ref = T(0);
@@ -398,7 +399,7 @@ class Servo {
 
   void publish(const IsrTiming& timing, const AdcSample<T>& adc, const PollOutput& po,
                const DerivedParams<T>& d) {
-    ServoStatus<T> s;
+    ServoStatus<T>& s = status_buf_.isr_begin();
     s.mode = mode_;
     s.fault = fault_;
     s.limit = limit_;
@@ -424,7 +425,7 @@ class Servo {
     s.control_velocity_rev_s = traj_.setpoint().velocity_rev_s;
     s.torque_cmd_Nm = torque_cmd_Nm_;
     s.id_field_weakening_A = id_fw_A_;
-    status_buf_.isr_publish(s);
+    status_buf_.isr_end();
   }
 
   H& hal_;

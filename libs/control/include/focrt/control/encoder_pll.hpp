@@ -6,8 +6,10 @@
 #pragma once
 
 #include <cmath>
+
 #include <cstdint>
 #include <numbers>
+#include "focrt/control/scalar.hpp"
 
 namespace focrt::control {
 
@@ -59,11 +61,8 @@ class EncoderPll {
   T velocity_rev_s() const { return velocity_rev_s_; }
   T counts_to_rev(uint32_t count) const { return T(count % cpr_) * inv_cpr_; }
 
-  static T wrap_half(T x) {
-    x -= std::floor(x + T(0.5));
-    return x;
-  }
-  static T wrap01(T x) { return x - std::floor(x); }
+  static T wrap_half(T x) { return wrap_half_small(x); }
+  static T wrap01(T x) { return x - floor_small(x); }
 
  private:
   uint32_t cpr_ = 1;

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cmath>
+
 #include <limits>
+#include "focrt/control/scalar.hpp"
 
 namespace focrt::control {
 
@@ -53,14 +55,14 @@ class PositionLaw {
     out.d_term_Nm = g.kd_Nm_s_rev * in.kd_scale * vel_err;
     if (g.ki_Nm_rev_s != T(0)) {
       integral_Nm_ += g.ki_Nm_rev_s * pos_err * dt_s;
-      integral_Nm_ = std::fmax(-g.ilimit_Nm, std::fmin(g.ilimit_Nm, integral_Nm_));
+      integral_Nm_ = max_of(-g.ilimit_Nm, min_of(g.ilimit_Nm, integral_Nm_));
     } else {
       integral_Nm_ = T(0);
     }
     out.i_term_Nm = integral_Nm_;
     const T raw = out.p_term_Nm + out.d_term_Nm + out.i_term_Nm + in.feedforward_Nm;
     const T lim = std::fabs(in.max_torque_Nm);
-    out.torque_Nm = std::fmax(-lim, std::fmin(lim, raw));
+    out.torque_Nm = max_of(-lim, min_of(lim, raw));
     out.limited = out.torque_Nm != raw;
     if (std::isnan(raw)) {
       out.torque_Nm = T(0);

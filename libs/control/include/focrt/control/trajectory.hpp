@@ -6,7 +6,9 @@
 #pragma once
 
 #include <cmath>
+
 #include <limits>
+#include "focrt/control/scalar.hpp"
 
 namespace focrt::control {
 
@@ -39,7 +41,7 @@ class TrajectoryLimiter {
                                           const TrajectoryLimits<T>& lim, T dt_s) {
     const T a_max = lim.max_acceleration_rev_s2;
     const T v_max = lim.max_velocity_rev_s;
-    const T v_target = std::fmax(-v_max, std::fmin(v_max, target_velocity_rev_s));
+    const T v_target = max_of(-v_max, min_of(v_max, target_velocity_rev_s));
     const T v_prev = sp_.velocity_rev_s;
 
     if (std::isnan(target_position_rev)) {
@@ -68,8 +70,8 @@ class TrajectoryLimiter {
     // Locked on when following the target for this step stays inside the limits (the target advanced by
     // v_target·dt since the last step when the setpoint was on it).
     const T capture =
-        std::fmax(capture_distance(a_max, v_max, dt_s),
-                  T(16) * std::numeric_limits<T>::epsilon() * (T(1) + std::fabs(target_position_rev)));
+        max_of(capture_distance(a_max, v_max, dt_s),
+               T(16) * std::numeric_limits<T>::epsilon() * (T(1) + std::fabs(target_position_rev)));
     if (std::fabs(e - v_target * dt_s) <= capture && std::fabs(ev) <= a_step) {
       // Locked on: follow the target exactly.
       sp_.acceleration_rev_s2 = (v_target - v_prev) / dt_s;
@@ -84,13 +86,13 @@ class TrajectoryLimiter {
     const T e_rel = e - v_target * dt_s;
     T v_rel_des = std::fabs(e_rel) / dt_s;
     if (std::isfinite(a_max)) {
-      const T s = std::fmax(T(0), std::fabs(e_rel) - T(0.5) * std::fabs(ev) * dt_s);
-      v_rel_des = std::fmin(v_rel_des, std::sqrt(T(2) * a_max * s));
+      const T s = max_of(T(0), std::fabs(e_rel) - T(0.5) * std::fabs(ev) * dt_s);
+      v_rel_des = min_of(v_rel_des, std::sqrt(T(2) * a_max * s));
     }
     v_rel_des = std::copysign(v_rel_des, e_rel);
     // Absolute desired velocity, within the velocity limit.
     T v_des = v_target + v_rel_des;
-    v_des = std::fmax(-v_max, std::fmin(v_max, v_des));
+    v_des = max_of(-v_max, min_of(v_max, v_des));
     const T dv = limit_step(v_des - v_prev, a_step);
     const T v_new = v_prev + dv;
     sp_.position_rev += T(0.5) * (v_prev + v_new) * dt_s;
@@ -101,11 +103,11 @@ class TrajectoryLimiter {
   }
 
  private:
-  static T limit_step(T x, T lim) { return std::fmax(-lim, std::fmin(lim, x)); }
+  static T limit_step(T x, T lim) { return max_of(-lim, min_of(lim, x)); }
   static T capture_distance(T a_max, T v_max, T dt_s) {
     // Within this distance the remaining motion fits in one step at the limits.
     T d = std::isfinite(a_max) ? a_max * dt_s * dt_s : std::numeric_limits<T>::infinity();
-    if (std::isfinite(v_max)) d = std::fmin(d, v_max * dt_s);
+    if (std::isfinite(v_max)) d = min_of(d, v_max * dt_s);
     return d;
   }
 

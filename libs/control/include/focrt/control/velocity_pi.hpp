@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "focrt/control/scalar.hpp"
+
 namespace focrt::control {
 
 template <typename T>
@@ -27,10 +29,10 @@ class VelocityPi {
     const T candidate = integral_ + g.ki * err * dt_s;
     const T p = g.kp * err;
     const T raw = p + candidate;
-    const T out = std::fmax(-g.limit, std::fmin(g.limit, raw));
+    const T out = max_of(-g.limit, min_of(g.limit, raw));
     // Integrate only if that does not push further into saturation.
     const bool winding = (raw > g.limit && err > T(0)) || (raw < -g.limit && err < T(0));
-    if (!winding) integral_ = std::fmax(-g.limit, std::fmin(g.limit, candidate));
+    if (!winding) integral_ = max_of(-g.limit, min_of(g.limit, candidate));
     return out;
   }
 

@@ -45,14 +45,28 @@ class SilController {
 
   // One PWM period.
   void step() {
+    NullTimer t;
+    step_timed(t);
+  }
+  // One PWM period with the ISR step alone bracketed by timer.begin() / timer.end() (instruction counts
+  // on the Cortex-M4F self-test).
+  template <class Timer>
+  void step_timed(Timer& timer) {
     hal_.latch_samples();
+    timer.begin();
     servo_.isr_step();
+    timer.end();
     plant_.step_pwm_period(hal_.applied_duty(), hal_.applied_gate_state(), opt_.vbus_V, load_torque_Nm_,
                            opt_.substeps);
     hal_.update_event();
     ++periods_;
     if (periods_ % poll_divider_ == 0) servo_.poll(poll_dt_s_);
   }
+  struct NullTimer {
+    void begin() {}
+    void end() {}
+  };
+
   void run(std::uint32_t periods) {
     for (std::uint32_t i = 0; i < periods; ++i) step();
   }
