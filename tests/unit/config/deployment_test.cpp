@@ -1,0 +1,274 @@
+// Bad deployments: each problem is reported with file, line, column and key path, all at once.
+#include "focrt/config/deployment.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace focrt::config {
+namespace {
+
+// A small valid deployment; tests replace one line to make it bad.
+const std::string kGood = R"(robot: test
+buses:
+  - name: bus0
+    type: sim
+motors:
+  - id: 1
+    bus: bus0
+    joint: a
+  - id: 2
+    bus: bus0
+    joint: b
+    gear_ratio: 2.0
+)";
+
+// 1-based "line:col" of the first occurrence of `needle` in `text`, computed independently of the loader.
+std::string where(const std::string& text, const std::string& needle) {
+  const std::size_t pos = text.find(needle);
+  EXPECT_NE(pos, std::string::npos) << needle;
+  int line = 1, col = 1;
+  for (std::size_t i = 0; i < pos; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(col);
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  text.replace(pos, from.size(), to);
+  return text;
+}
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t end = s.find('\n', start);
+    out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+TEST(Deployment, MinimalDeploymentLoadsWithDefaults) {
+  const auto d = load_deployment_from_string(kGood, "good.yaml");
+  ASSERT_TRUE(d.ok()) << d.error();
+  EXPECT_EQ(d->robot, "test");
+  ASSERT_EQ(d->motors.size(), 2u);
+  EXPECT_EQ(d->motors[1].gear_ratio, 2.0);
+  EXPECT_EQ(d->motors[0].gear_ratio, 1.0);  // in-class default
+  EXPECT_EQ(d->buses[0].interface, "test-bus0");
+}
+
+TEST(Deployment, WrongTypeNamesFileLineColumnAndKeyPath) {
+  const std::string text = replace(kGood, "gear_ratio: 2.0", "gear_ratio: abc");
+  const auto d = load_deployment_from_string(text, "config/sim_leg.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(), "config/sim_leg.yaml:" + where(text, "abc") +
+                           ": motors[1].gear_ratio: expected a number, got \"abc\"");
+}
+
+TEST(Deployment, QuotedNumberIsAStringNotANumber) {
+  const std::string text = replace(kGood, "gear_ratio: 2.0", "gear_ratio: \"2.0\"");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().find("x.yaml:" + where(text, "\"2.0\"") + ": motors[1].gear_ratio: expected a number"),
+            std::string::npos)
+      << d.error();
+}
+
+TEST(Deployment, OutOfRangeValueNamesTheLimit) {
+  const std::string text = replace(kGood, "id: 2", "id: 200");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(), "x.yaml:" + where(text, "200") + ": motors[1].id: 200 is above the maximum 126");
+}
+
+TEST(Deployment, UnknownKeyIsAnErrorListingTheKnownKeys) {
+  const std::string text = replace(kGood, "gear_ratio: 2.0", "gear_ration: 2.0");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  const std::string prefix =
+      "x.yaml:" + where(text, "gear_ration") + ": motors[1].gear_ration: unknown key 'gear_ration'";
+  EXPECT_EQ(d.error().rfind(prefix, 0), 0u) << d.error();
+  EXPECT_NE(d.error().find("gear_ratio"), std::string::npos);
+}
+
+TEST(Deployment, UnknownTopLevelKeyIsAnError) {
+  const std::string text = kGood + "colour: blue\n";
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().rfind("x.yaml:" + where(text, "colour") + ": colour: unknown key 'colour'", 0), 0u)
+      << d.error();
+}
+
+TEST(Deployment, DuplicateMotorIdPointsAtTheSecondUse) {
+  const std::string text = replace(kGood, "id: 2", "id: 1");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  // The second "id: 1" is the duplicate.
+  const std::size_t first = text.find("id: 1");
+  const std::size_t second = text.find("id: 1", first + 1);
+  const std::string loc = where(text.substr(0, second) + "@", "@");
+  const std::string pos = std::to_string(std::stoi(loc.substr(0, loc.find(':')))) + ":" +
+                          std::to_string(std::stoi(loc.substr(loc.find(':') + 1)) + 4);
+  EXPECT_EQ(d.error(), "x.yaml:" + pos +
+                           ": motors[1].id: duplicate motor id 1 (already used by motors[0] at line " +
+                           where(text, "id: 1").substr(0, where(text, "id: 1").find(':')) + ")");
+}
+
+TEST(Deployment, DuplicateYamlKeyIsAnError) {
+  const std::string text = replace(kGood, "    joint: b\n", "    joint: b\n    joint: c\n");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().find("x.yaml:" + where(text, "joint: c") + ": motors[1].joint: duplicate key 'joint'"),
+            std::string::npos)
+      << d.error();
+}
+
+TEST(Deployment, MotorOnAnUndefinedBusIsAnError) {
+  const std::string text = replace(kGood, "    bus: bus0\n    joint: b", "    bus: bus9\n    joint: b");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(),
+            "x.yaml:" + where(text, "bus9") + ": motors[1].bus: no bus named \"bus9\" (buses: bus0)");
+}
+
+TEST(Deployment, UnknownFirmwareKeyIsAnError) {
+  const std::string text = kGood + "    firmware:\n      servo.pid_dq.kp: 0.5\n      servo.warp_drive: 1\n";
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(
+      d.error().rfind("x.yaml:" + where(text, "servo.warp_drive") +
+                          ": motors[1].firmware.servo.warp_drive: unknown firmware key 'servo.warp_drive'",
+                      0),
+      0u)
+      << d.error();
+}
+
+TEST(Deployment, FirmwareValueOutsideTheFirmwareRangeIsAnError) {
+  const std::string text = kGood + "    firmware:\n      servo.pwm_rate_hz: 100000\n";
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(), "x.yaml:" + where(text, "100000") +
+                           ": motors[1].firmware.servo.pwm_rate_hz: 100000 Hz is outside 15000 .. 60000 Hz");
+}
+
+TEST(Deployment, FirmwareValuesAreKeptByKey) {
+  const std::string text = kGood + "    firmware:\n      servo.pid_dq.kp: 0.5\n      motor.invert: true\n";
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_TRUE(d.ok()) << d.error();
+  EXPECT_EQ(d->motors[1].firmware.values.at("servo.pid_dq.kp"), 0.5);
+  EXPECT_EQ(d->motors[1].firmware.values.at("motor.invert"), 1.0);
+}
+
+TEST(Deployment, MissingRequiredKeyNamesTheMapping) {
+  const std::string text = replace(kGood, "    joint: a\n", "");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  // Reported at the start of the motor's mapping ("id: 1" is its first key).
+  EXPECT_EQ(d.error(), "x.yaml:" + where(text, "id: 1") + ": motors[0].joint: missing required key 'joint'");
+}
+
+TEST(Deployment, WrongEnumValueListsTheChoices) {
+  const std::string text = replace(kGood, "type: sim", "type: ethercat");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(), "x.yaml:" + where(text, "ethercat") +
+                           ": buses[0].type: \"ethercat\" is not one of: sim, socketcan");
+}
+
+TEST(Deployment, UnknownProcessNameIsAnError) {
+  const std::string text = kGood + "processes:\n  focrt-warp:\n    priority: 10\n";
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(
+      d.error().rfind(
+          "x.yaml:" + where(text, "focrt-warp") + ": processes.focrt-warp: unknown key 'focrt-warp'", 0),
+      0u)
+      << d.error();
+}
+
+TEST(Deployment, ProcessOverrideReplacesOnlyTheGivenFields) {
+  const std::string text = kGood + "processes:\n  focrt-impedance:\n    priority: 42\n    cpu: 0\n";
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_TRUE(d.ok()) << d.error();
+  const auto table = rt::find_process_rt("focrt-impedance");
+  const auto eff = effective_process_rt(*d, "focrt-impedance");
+  ASSERT_TRUE(table && eff);
+  EXPECT_EQ(eff->priority, 42);
+  EXPECT_EQ(eff->cpu, 0);
+  EXPECT_EQ(eff->rate_hz, table->rate_hz);
+  const auto untouched = effective_process_rt(*d, "focrt-can-transport");
+  EXPECT_EQ(untouched->priority, rt::find_process_rt("focrt-can-transport")->priority);
+  const auto rtc = rt_config_for(*d, "focrt-impedance");
+  ASSERT_TRUE(rtc);
+  EXPECT_EQ(rtc->priority, 42);
+  EXPECT_EQ(rtc->policy, rt::SchedPolicy::kFifo);
+}
+
+TEST(Deployment, Priority99IsRejectedInAnOverride) {
+  const std::string text = kGood + "processes:\n  focrt-impedance:\n    priority: 99\n";
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(), "x.yaml:" + where(text, "99") +
+                           ": processes.focrt-impedance.priority: 99 is above the maximum 98");
+}
+
+TEST(Deployment, EveryProblemIsListedAtOnceInFileOrder) {
+  std::string text = replace(kGood, "id: 2", "id: 0");
+  text = replace(text, "gear_ratio: 2.0", "gear_ratio: fast");
+  text = replace(text, "type: sim", "type: sim\n    colour: red");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  const auto l = lines(d.error());
+  ASSERT_EQ(l.size(), 3u) << d.error();
+  EXPECT_EQ(l[0].rfind("x.yaml:" + where(text, "colour") + ": buses[0].colour: unknown key", 0), 0u) << l[0];
+  EXPECT_EQ(l[1], "x.yaml:" + where(text, "0\n    bus") + ": motors[1].id: 0 is below the minimum 1");
+  EXPECT_EQ(l[2],
+            "x.yaml:" + where(text, "fast") + ": motors[1].gear_ratio: expected a number, got \"fast\"");
+}
+
+TEST(Deployment, YamlSyntaxErrorNamesLineAndColumn) {
+  const std::string text = "robot: test\nbuses: [ {name: bus0\nmotors: []\n";
+  const auto d = load_deployment_from_string(text, "broken.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().rfind("broken.yaml:", 0), 0u) << d.error();
+  EXPECT_NE(d.error().find("YAML syntax error"), std::string::npos) << d.error();
+  // The line number is where the parser gave up, which is inside the file.
+  const int line = std::stoi(d.error().substr(std::string("broken.yaml:").size()));
+  EXPECT_GE(line, 2);
+  EXPECT_LE(line, 4);
+}
+
+TEST(Deployment, MissingFileIsAClearError) {
+  const auto d = load_deployment("/nonexistent/dir/robot.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(),
+            "/nonexistent/dir/robot.yaml: cannot open the deployment file (No such file or directory)");
+}
+
+TEST(Deployment, CartesianControllerNeedsExactlyTwoMotors) {
+  const std::string text =
+      kGood + "controller:\n  type: cartesian\n" + "  joint:\n    targets:\n      - joint: a\n";
+  std::string three =
+      replace(text, "    gear_ratio: 2.0\n", "    gear_ratio: 2.0\n  - id: 3\n    bus: bus0\n    joint: c\n");
+  const auto d = load_deployment_from_string(three, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(
+      d.error().rfind("x.yaml:" + where(three, "cartesian") + ": controller.type: a cartesian controller", 0),
+      0u)
+      << d.error();
+}
+
+}  // namespace
+}  // namespace focrt::config
