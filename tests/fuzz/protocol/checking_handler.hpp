@@ -42,7 +42,7 @@ struct CheckingHandler {
     require(info != nullptr && info->writable());
     if (!std::isnan(value)) {
       require(std::isfinite(value));
-      require(std::fabs(value) <= max_magnitude<T>(info->scaling));
+      require(std::fabs(value) <= max_write_magnitude<T>(info->scaling));
       if (info->scaling == Scaling::kInt) require(value == std::round(value));
     }
     // Reject some values so the write-error path is exercised as well.

@@ -109,6 +109,17 @@ TEST(Server, InfiniteOrHugeFloatWriteIsRefusedBeforeTheHandler) {
   EXPECT_EQ(to_hex(r.reply.first(6)), "302004302104");
 }
 
+TEST(Server, FloatScaleAboveOneIsAcceptedButAboveTheWriteBoundIsRefused) {
+  RecordingHandler h;
+  Server s(h, 1);
+  // write float kp scale (0x023) = 1.5 (0x3fc00000), then kd scale (0x024) = 2000 (0x44fa0000)
+  const ServeResult r = s.serve(0x8001, from_hex("0d230000c03f0d240000fa44"));
+  ASSERT_EQ(h.writes.size(), 1u);
+  EXPECT_EQ(h.writes[0].first, reg::kCommandKpScale);
+  EXPECT_EQ(h.writes[0].second, 1.5);
+  EXPECT_EQ(to_hex(r.reply.first(3)), "302404");
+}
+
 TEST(Server, NanFloatWritePassesThroughAsNotSet) {
   RecordingHandler h;
   Server s(h, 1);

@@ -4,8 +4,9 @@
 // order, and builds the reply frame: reply subframes grouped by consecutive register and type, write-error
 // and read-error subframes for unknown, read-only, write-only or rejected registers — and only when the CAN
 // ID asks for a reply. It must never hand the handler a register outside the register map, a write to a
-// read-only register, or a float that no integer encoding of that register could carry (±inf, |x| above
-// the int32 range); NaN ("not set") passes through. No heap; meant for the firmware main loop, not the ISR.
+// read-only register, or a float that is ±inf or above the register's write bound (max_write_magnitude: the
+// int32 range, 1000 for the pwm class); NaN ("not set") passes through. No heap; meant for the firmware main
+// loop, not the ISR.
 //
 // Handler interface (T = the scalar the handler works in, float on the MCU):
 //   std::uint32_t write_register(std::uint16_t reg, T value);    // 0 = applied, else an error code
@@ -129,7 +130,7 @@ class RegisterServer {
       } else {
         const Value v = frame_.value(op, i);
         const T x = decode_value<T>(info->scaling, v);
-        if (!std::isnan(x) && !(std::fabs(x) <= max_magnitude<T>(info->scaling))) {
+        if (!std::isnan(x) && !(std::fabs(x) <= max_write_magnitude<T>(info->scaling))) {
           err = register_error::kOutOfRange;
         } else {
           err = static_cast<std::uint32_t>(handler_.write_register(info->number, x));

@@ -89,12 +89,19 @@ struct Lsb {
   }
 }
 
-// Largest magnitude a register of this scaling can carry as int32: the range a float write must stay within
-// to be accepted by the server (so a float subframe cannot command what no integer encoding could).
+// Largest magnitude a register of this scaling can carry as int32.
 template <typename T>
 [[nodiscard]] constexpr T max_magnitude(Scaling s) {
   const Lsb l = lsb_of(s, ValueType::kInt32);
   return T(2147483647.0) * T(l.num) / T(l.den);
+}
+
+// Largest magnitude the server accepts in a float write. For every class but pwm it is max_magnitude().
+// The pwm class is also used by registers whose float form legitimately exceeds 1 (voltage-FOC theta in
+// rad, a kp scale above 1), so floats there are bounded at 1000 instead of the int32 range of ±1.
+template <typename T>
+[[nodiscard]] constexpr T max_write_magnitude(Scaling s) {
+  return s == Scaling::kPwm ? T(1000.0) : max_magnitude<T>(s);
 }
 
 template <typename T>
