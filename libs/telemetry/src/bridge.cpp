@@ -246,8 +246,27 @@ bool Bridge::setpoints_enabled() const noexcept {
 const BridgeCounters& Bridge::counters() const noexcept {
   return impl_->counters;
 }
-std::uint32_t Bridge::motor_states_subscribers() const noexcept {
-  return impl_->ms->matched_readers();
+std::uint32_t Bridge::subscribers(TopicKind kind) const noexcept {
+  const Impl& b = *impl_;
+  switch (kind) {
+    case TopicKind::kMotorStates:
+      return b.ms->matched_readers();
+    case TopicKind::kJointState:
+      return b.js->matched_readers();
+    case TopicKind::kMotorCommands:
+      return b.mc->matched_readers();
+    case TopicKind::kJointCommands:
+      return b.jc->matched_readers();
+    case TopicKind::kSupervisorStatus:
+      return b.ss->matched_readers();
+    case TopicKind::kFaultEvent:
+      return b.fe->matched_readers();
+    case TopicKind::kLoopStats:
+      return b.ls->matched_readers();
+    case TopicKind::kSetpoints:
+      return 0;
+  }
+  return 0;
 }
 
 }  // namespace focrt::telemetry

@@ -89,8 +89,8 @@ class Bridge {
   [[nodiscard]] bool setpoints_enabled() const noexcept;
 
   [[nodiscard]] const BridgeCounters& counters() const noexcept;
-  // Readers currently matched on the motor_states writer (for start-up messages and tests).
-  [[nodiscard]] std::uint32_t motor_states_subscribers() const noexcept;
+  // Readers currently matched on the writer of `kind` (start-up messages, tests); 0 for kSetpoints.
+  [[nodiscard]] std::uint32_t subscribers(TopicKind kind) const noexcept;
 
   struct Impl;
 

@@ -1,0 +1,18 @@
+# Multi-process DDS tests (loopback Cyclone configuration, domain 50). RUN_SERIAL: they time 1 kHz streams.
+find_package(CycloneDDS REQUIRED)
+
+# The stand-in ROS 2 subscriber: its own IDL copy, plain Cyclone C API, nothing from focrt.
+idlc_generate(TARGET focrt_it_ros2_idl FILES ros2_joint_state.idl WARNINGS no-implicit-extensibility)
+add_executable(ros2_joint_state_reader ros2_joint_state_reader.cpp)
+target_link_libraries(ros2_joint_state_reader PRIVATE focrt_it_ros2_idl CycloneDDS::ddsc)
+
+add_executable(telemetry_subscriber telemetry_subscriber.cpp)
+target_link_libraries(telemetry_subscriber PRIVATE focrt::telemetry)
+
+focrt_add_gtest(NAME test_telemetry_dds LABEL integration RUN_SERIAL TIMEOUT 120
+  SOURCES test_telemetry_dds.cpp
+  LIBS focrt::telemetry)
+target_compile_definitions(test_telemetry_dds PRIVATE
+  FOCRT_TELEMETRY_SUBSCRIBER="$<TARGET_FILE:telemetry_subscriber>"
+  FOCRT_ROS2_JOINT_STATE_READER="$<TARGET_FILE:ros2_joint_state_reader>")
+add_dependencies(test_telemetry_dds telemetry_subscriber ros2_joint_state_reader)

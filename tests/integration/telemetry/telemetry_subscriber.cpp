@@ -1,0 +1,144 @@
+// Subscriber process for the telemetry integration tests (focrt types, libs/telemetry endpoints):
+//   telemetry_subscriber seq    DOMAIN ROBOT COUNT TIMEOUT_S  reliable motor_states reader; prints
+//       "RESULT received <n> first <seq> last <seq> gaps <g> out_of_order <o> duplicates <d>"
+//   telemetry_subscriber late   DOMAIN ROBOT TIMEOUT_S        joins late; prints the first supervisor
+//       status and fault event it gets: "STATUS <seq> <state> <reason>", "FAULT <seq> <motor> <code>"
+//   telemetry_subscriber stall  DOMAIN ROBOT SECONDS KIND     reliable motor_states reader (KIND keep_last
+//       or keep_all) that never takes a sample; exits after SECONDS
+// Each prints READY once its readers exist.
+#include <unistd.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "focrt/telemetry/endpoint.hpp"
+
+namespace ft = focrt::telemetry;
+
+namespace {
+
+ft::DdsConfig dds(const char* domain) {
+  ft::DdsConfig c;
+  c.domain_id = static_cast<std::uint32_t>(std::atoi(domain));
+  return c;
+}
+
+int run_seq(const ft::Participant& p, const std::string& robot, std::uint64_t count, double timeout_s) {
+  std::string error;
+  auto r =
+      ft::Reader<focrt_msg_MotorStates>::create(p, ft::dds_topic_name(ft::TopicKind::kMotorStates, robot),
+                                                ft::qos_for(ft::TopicKind::kMotorStates), &error);
+  if (!r) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 3;
+  }
+  std::printf("READY\n");
+  std::fflush(stdout);
+  std::uint64_t received = 0, first = 0, last = 0, gaps = 0, out_of_order = 0, duplicates = 0;
+  const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  while (received < count && dds_time() < deadline) {
+    if (r->wait(DDS_MSECS(50)) != ft::Status::kOk) continue;
+    r->take_each([&](const focrt_msg_MotorStates& s, const dds_sample_info_t&) {
+      if (received == 0) {
+        first = s.seq;
+      } else if (s.seq == last + 1) {
+      } else if (s.seq > last + 1) {
+        gaps += s.seq - last - 1;
+      } else if (s.seq == last) {
+        ++duplicates;
+      } else {
+        ++out_of_order;
+      }
+      last = s.seq;
+      ++received;
+    });
+  }
+  std::printf("RESULT received %" PRIu64 " first %" PRIu64 " last %" PRIu64 " gaps %" PRIu64
+              " out_of_order %" PRIu64 " duplicates %" PRIu64 "\n",
+              received, first, last, gaps, out_of_order, duplicates);
+  return 0;
+}
+
+int run_late(const ft::Participant& p, const std::string& robot, double timeout_s) {
+  std::string error;
+  auto ss = ft::Reader<focrt_msg_SupervisorStatus>::create(
+      p, ft::dds_topic_name(ft::TopicKind::kSupervisorStatus, robot),
+      ft::qos_for(ft::TopicKind::kSupervisorStatus), &error);
+  auto fe = ft::Reader<focrt_msg_FaultEvent>::create(p, ft::dds_topic_name(ft::TopicKind::kFaultEvent, robot),
+                                                     ft::qos_for(ft::TopicKind::kFaultEvent), &error);
+  if (!ss || !fe) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 3;
+  }
+  std::printf("READY\n");
+  std::fflush(stdout);
+  bool got_status = false, got_fault = false;
+  const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  while ((!got_status || !got_fault) && dds_time() < deadline) {
+    ss->take_each([&](const focrt_msg_SupervisorStatus& s, const dds_sample_info_t&) {
+      if (got_status) return;
+      got_status = true;
+      std::printf("STATUS %" PRIu64 " %u %u\n", s.seq, s.state, s.fault_reason);
+    });
+    fe->take_each([&](const focrt_msg_FaultEvent& s, const dds_sample_info_t&) {
+      if (got_fault) return;
+      got_fault = true;
+      std::printf("FAULT %" PRIu64 " %u %u\n", s.seq, s.motor_id, s.fault_code);
+    });
+    dds_sleepfor(DDS_MSECS(5));
+  }
+  return got_status && got_fault ? 0 : 1;
+}
+
+int run_stall(const ft::Participant& p, const std::string& robot, double seconds, const std::string& kind) {
+  ft::QosSpec spec = ft::qos_for(ft::TopicKind::kMotorStates);
+  std::string error;
+  std::optional<ft::Reader<focrt_msg_MotorStates>> r;
+  if (kind == "keep_all") {
+    // A misconfigured subscriber: keep-all with a small resource limit, so its history fills and it stops
+    // acknowledging. The C API is used directly because focrt's QoS table never produces keep-all.
+    const dds_entity_t topic =
+        dds_create_topic(p.handle(), &focrt_msg_MotorStates_desc,
+                         ft::dds_topic_name(ft::TopicKind::kMotorStates, robot).c_str(), nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_resource_limits(q, 10, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    const dds_entity_t reader = dds_create_reader(p.handle(), topic, q, nullptr);
+    dds_delete_qos(q);
+    if (reader < 0) return 3;
+  } else {
+    r = ft::Reader<focrt_msg_MotorStates>::create(p, ft::dds_topic_name(ft::TopicKind::kMotorStates, robot),
+                                                  spec, &error);
+    if (!r) return 3;
+  }
+  std::printf("READY\n");
+  std::fflush(stdout);
+  dds_sleepfor(static_cast<dds_duration_t>(seconds * 1e9));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 5) {
+    std::fprintf(stderr, "usage: %s seq|late|stall DOMAIN ROBOT ...\n", argv[0]);
+    return 2;
+  }
+  const std::string mode = argv[1];
+  std::string error;
+  auto p = ft::Participant::create(dds(argv[2]), &error);
+  if (!p) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 3;
+  }
+  const std::string robot = argv[3];
+  if (mode == "seq" && argc == 6)
+    return run_seq(*p, robot, std::strtoull(argv[4], nullptr, 10), std::atof(argv[5]));
+  if (mode == "late" && argc == 5) return run_late(*p, robot, std::atof(argv[4]));
+  if (mode == "stall" && argc == 6) return run_stall(*p, robot, std::atof(argv[4]), argv[5]);
+  std::fprintf(stderr, "bad arguments\n");
+  return 2;
+}

@@ -1,0 +1,301 @@
+// Multi-process DDS tests of the telemetry bridge on the loopback configuration: another process (reliable
+// QoS) receives a 1 kHz motor-state stream whole and in order; an independent ROS 2-IDL reader decodes
+// rt/joint_states into the values the deployment mapping implies; a late subscriber gets the latest
+// supervisor status and fault; a subscriber that stops reading does not block the bridge's writes.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "focrt/telemetry/bridge.hpp"
+
+extern char** environ;
+
+namespace ft = focrt::telemetry;
+namespace fi = focrt::interfaces;
+
+namespace {
+
+constexpr std::uint32_t kDomain = 50;
+
+// A child process whose stdout goes to a file the test reads.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args) {
+    out_path_ = "/tmp/focrt_tel_it_" + std::to_string(getpid()) + "_" + std::to_string(counter_++) + ".out";
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ok_ = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) == 0;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    std::remove(out_path_.c_str());
+  }
+  bool ok() const { return ok_; }
+  std::string output() const {
+    std::ifstream f(out_path_);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  }
+  bool wait_ready(double timeout_s) const {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      if (output().find("READY") != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  int wait_exit() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    reaped_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+ private:
+  static inline int counter_ = 0;
+  pid_t pid_ = -1;
+  bool ok_ = false;
+  bool reaped_ = false;
+  std::string out_path_;
+};
+
+std::string unique_robot(const char* tag) {
+  return std::string(tag) + "_" + std::to_string(getpid());
+}
+
+ft::BridgeConfig bridge_config(const std::string& robot) {
+  ft::BridgeConfig c;
+  c.robot = robot;
+  c.dds.domain_id = kDomain;
+  c.motor_states_hz = 1000.0;  // full rate at 1 kHz
+  c.joint_states_hz = 1000.0;
+  return c;
+}
+
+fi::MotorStates twelve_motor_sample(std::uint64_t seq, std::int64_t t_ns) {
+  fi::MotorStates s;
+  s.motor_count = 12;
+  s.seq = seq;
+  s.sample_time_ns = t_ns;
+  s.publish_time_ns = t_ns + 20'000;
+  for (std::uint32_t i = 0; i < 12; ++i) {
+    s.motors[i].id = static_cast<std::uint8_t>(i + 1);
+    s.motors[i].mode = fi::MotorMode::kPosition;
+    s.motors[i].stale = 0;
+    s.motors[i].position_rad = 0.001 * static_cast<double>(seq) + 0.1 * i;
+  }
+  return s;
+}
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void sleep_until(std::int64_t t_ns) {
+  timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+bool wait_subscribers(const ft::Bridge& b, ft::TopicKind kind, std::uint32_t n, double timeout_s) {
+  const std::int64_t end = now_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (b.subscribers(kind) < n) {
+    if (now_ns() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(TelemetryDds, SubscriberInAnotherProcessReceivesEveryOneKilohertzSampleInOrder) {
+  const std::string robot = unique_robot("seq");
+  constexpr std::uint64_t kSamples = 3000;  // 3 s at 1 kHz
+  std::string error;
+  auto bridge = ft::Bridge::create(bridge_config(robot), &error);
+  ASSERT_NE(bridge, nullptr) << error;
+  Child sub(
+      {FOCRT_TELEMETRY_SUBSCRIBER, "seq", std::to_string(kDomain), robot, std::to_string(kSamples), "20"});
+  ASSERT_TRUE(sub.ok());
+  ASSERT_TRUE(sub.wait_ready(10.0));
+  ASSERT_TRUE(wait_subscribers(*bridge, ft::TopicKind::kMotorStates, 1, 10.0));
+
+  std::int64_t t = now_ns();
+  for (std::uint64_t seq = 1; seq <= kSamples; ++seq) {
+    t += 1'000'000;
+    sleep_until(t);
+    bridge->on_motor_states(twelve_motor_sample(seq, t), now_ns());
+  }
+  EXPECT_EQ(sub.wait_exit(), 0);
+  const auto& c = bridge->counters().motor_states;
+  EXPECT_EQ(c.published, kSamples);
+  EXPECT_EQ(c.write_failures, 0u);
+  const std::string expected = "RESULT received " + std::to_string(kSamples) + " first 1 last " +
+                               std::to_string(kSamples) + " gaps 0 out_of_order 0 duplicates 0";
+  EXPECT_NE(sub.output().find(expected), std::string::npos) << sub.output();
+}
+
+TEST(TelemetryDds, IndependentRos2ReaderDecodesJointStatesAsTheDeploymentMapsThem) {
+  const std::string robot = unique_robot("ros2");
+  ft::BridgeConfig c = bridge_config(robot);
+  // direction and gear ratio as the deployment schema defines them (gear_ratio = controller output turns
+  // per joint turn): joint = direction·output/gear_ratio, effort = direction·gear_ratio·torque.
+  struct Joint {
+    const char* name;
+    std::uint8_t id;
+    double direction;
+    double gear;
+  };
+  const Joint joints[] = {{"lf_hip", 1, 1.0, 1.0}, {"lf_knee", 2, -1.0, 2.0}, {"lf_ankle", 3, 1.0, 6.0}};
+  for (const Joint& j : joints) c.joints.push_back({j.name, j.id, j.direction, j.gear});
+  c.frame_id = "base_link";
+  std::string error;
+  auto bridge = ft::Bridge::create(c, &error);
+  ASSERT_NE(bridge, nullptr) << error;
+  constexpr int kSamples = 50;
+  Child reader({FOCRT_ROS2_JOINT_STATE_READER, std::to_string(kDomain), std::to_string(kSamples), "20"});
+  ASSERT_TRUE(reader.ok());
+  ASSERT_TRUE(reader.wait_ready(10.0));
+  ASSERT_TRUE(wait_subscribers(*bridge, ft::TopicKind::kJointState, 1, 10.0));
+
+  std::int64_t t = now_ns();
+  for (int k = 1; k <= kSamples; ++k) {
+    fi::MotorStates s;
+    s.motor_count = 3;
+    s.seq = static_cast<std::uint64_t>(k);
+    s.sample_time_ns = t;
+    // Motor order differs from the deployment's joint order on purpose.
+    const std::uint8_t order[] = {3, 1, 2};
+    for (int i = 0; i < 3; ++i) {
+      auto& m = s.motors[i];
+      m.id = order[i];
+      m.position_rad = 0.01 * k + m.id;  // encodes the sample number and the motor
+      m.velocity_rad_s = -0.5 * k + m.id;
+      m.torque_Nm = 0.02 * k * m.id;
+    }
+    bridge->on_motor_states(s, now_ns());
+    t += 10'000'000;
+    sleep_until(t);
+  }
+  EXPECT_EQ(reader.wait_exit(), 0);
+
+  std::istringstream lines(reader.output());
+  std::string line;
+  int decoded = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("JS ", 0) != 0) continue;
+    std::istringstream f(line.substr(3));
+    long long sec = 0;
+    unsigned long long nsec = 0;
+    std::string frame;
+    unsigned n = 0;
+    f >> sec >> nsec >> frame >> n;
+    ASSERT_EQ(n, 3u) << line;
+    EXPECT_EQ(frame, "base_link");
+    EXPECT_LT(nsec, 1'000'000'000ull);
+    // Wall-clock stamp: within a minute of now (it is the sample time on CLOCK_REALTIME).
+    EXPECT_NEAR(static_cast<double>(sec), static_cast<double>(std::time(nullptr)), 60.0);
+    int k = -1;
+    for (unsigned i = 0; i < n; ++i) {
+      std::string name;
+      double pos = 0, vel = 0, eff = 0;
+      f >> name >> pos >> vel >> eff;
+      const Joint& j = joints[i];
+      ASSERT_EQ(name, j.name) << line;
+      // Recover the sample number from the hip (identity mapping), then check every joint against it.
+      if (i == 0) k = static_cast<int>(std::lround((pos - 1.0) / 0.01));
+      const double out_pos = 0.01 * k + j.id, out_vel = -0.5 * k + j.id, out_tq = 0.02 * k * j.id;
+      EXPECT_NEAR(pos, j.direction * out_pos / j.gear, 1e-12) << line;
+      EXPECT_NEAR(vel, j.direction * out_vel / j.gear, 1e-12) << line;
+      EXPECT_NEAR(eff, j.direction * out_tq * j.gear, 1e-12) << line;
+    }
+    EXPECT_EQ(k, decoded + 1) << "samples arrive in order";
+    ++decoded;
+  }
+  EXPECT_EQ(decoded, kSamples);
+}
+
+TEST(TelemetryDds, LateSubscriberSeesTheLatestSupervisorStatusAndFault) {
+  const std::string robot = unique_robot("late");
+  std::string error;
+  auto bridge = ft::Bridge::create(bridge_config(robot), &error);
+  ASSERT_NE(bridge, nullptr) << error;
+  fi::SupervisorStatus s;
+  s.state = fi::SupervisorState::kRunning;
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) {
+    s.seq = seq;
+    s.publish_time_ns = static_cast<std::int64_t>(seq) * 200'000'000;
+    bridge->on_supervisor_status(s, now_ns());
+  }
+  s.seq = 6;
+  s.state = fi::SupervisorState::kFault;
+  s.fault_reason = fi::FaultReason::kMotorFault;
+  s.faulted_motor_id = 7;
+  s.fault_code = 33;
+  s.fault_time_ns = 1'234;
+  s.publish_time_ns = 6 * 200'000'000;
+  bridge->on_supervisor_status(s, now_ns());
+  ASSERT_EQ(bridge->counters().supervisor_status.published, 6u);
+
+  // Only now does the subscriber start.
+  Child late({FOCRT_TELEMETRY_SUBSCRIBER, "late", std::to_string(kDomain), robot, "10"});
+  ASSERT_TRUE(late.ok());
+  EXPECT_EQ(late.wait_exit(), 0) << late.output();
+  EXPECT_NE(late.output().find("STATUS 6 4 1"), std::string::npos) << late.output();  // fault, motor fault
+  EXPECT_NE(late.output().find("FAULT 1 7 33"), std::string::npos) << late.output();
+}
+
+class StalledSubscriber : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StalledSubscriber, DoesNotBlockTheBridgesWrites) {
+  const std::string robot = unique_robot(GetParam());
+  std::string error;
+  auto bridge = ft::Bridge::create(bridge_config(robot), &error);
+  ASSERT_NE(bridge, nullptr) << error;
+  Child stalled({FOCRT_TELEMETRY_SUBSCRIBER, "stall", std::to_string(kDomain), robot, "30", GetParam()});
+  ASSERT_TRUE(stalled.ok());
+  ASSERT_TRUE(stalled.wait_ready(10.0));
+  ASSERT_TRUE(wait_subscribers(*bridge, ft::TopicKind::kMotorStates, 1, 10.0));
+
+  // 5000 samples back to back, far more than any history depth involved.
+  constexpr int kSamples = 5000;
+  std::int64_t worst_ns = 0;
+  const std::int64_t start = now_ns();
+  for (int k = 1; k <= kSamples; ++k) {
+    const std::int64_t t0 = now_ns();
+    bridge->on_motor_states(twelve_motor_sample(static_cast<std::uint64_t>(k), start + k * 1'000'000LL), t0);
+    worst_ns = std::max(worst_ns, now_ns() - t0);
+  }
+  const double total_ms = static_cast<double>(now_ns() - start) * 1e-6;
+  // The property: every write completed (none timed out waiting for the stalled reader).
+  EXPECT_EQ(bridge->counters().motor_states.published, static_cast<std::uint64_t>(kSamples));
+  EXPECT_EQ(bridge->counters().motor_states.write_failures, 0u);
+  EXPECT_EQ(bridge->subscribers(ft::TopicKind::kMotorStates), 1u) << "the stalled reader was still there";
+  std::printf("[ info ] %s stalled reader: %d writes in %.1f ms, slowest %.1f us\n", GetParam(), kSamples,
+              total_ms, static_cast<double>(worst_ns) * 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(KeepLastAndKeepAll, StalledSubscriber, ::testing::Values("keep_last", "keep_all"));
