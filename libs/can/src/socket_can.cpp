@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
+#include <linux/can/netlink.h>
 #include <linux/can/raw.h>
 #include <linux/if_link.h>
 #include <linux/netlink.h>
@@ -129,6 +130,52 @@ std::string SocketCan::create_vcan(const std::string& name, std::uint32_t mtu) {
   req.info()->ifi_change = IFF_UP;
   const int e = netlink_transact(req);
   if (e != 0) return "setting vcan '" + name + "' up failed: " + errno_text(e);
+  return {};
+}
+
+std::string SocketCan::configure_controller(const std::string& name, std::uint32_t nominal_bps,
+                                            std::uint32_t data_bps, std::uint32_t restart_ms) {
+  const unsigned index = if_nametoindex(name.c_str());
+  if (index == 0) return "CAN interface '" + name + "' not found: " + errno_text(errno);
+  {
+    // The bit timing can only change while the interface is down.
+    NetlinkRequest down(RTM_NEWLINK, 0);
+    down.info()->ifi_family = AF_UNSPEC;
+    down.info()->ifi_index = static_cast<int>(index);
+    down.info()->ifi_change = IFF_UP;
+    const int e = netlink_transact(down);
+    if (e != 0) return "setting '" + name + "' down failed: " + errno_text(e);
+  }
+  NetlinkRequest req(RTM_NEWLINK, 0);
+  req.info()->ifi_family = AF_UNSPEC;
+  req.info()->ifi_index = static_cast<int>(index);
+  rtattr* linkinfo = req.add(IFLA_LINKINFO, nullptr, 0);
+  req.add(IFLA_INFO_KIND, "can", 3);
+  rtattr* data = req.add(IFLA_INFO_DATA, nullptr, 0);
+  can_bittiming bt{};
+  bt.bitrate = nominal_bps;  // the kernel computes the segments (CONFIG_CAN_CALC_BITTIMING)
+  req.add(IFLA_CAN_BITTIMING, &bt, sizeof(bt));
+  if (data_bps != 0) {
+    can_bittiming dbt{};
+    dbt.bitrate = data_bps;
+    req.add(IFLA_CAN_DATA_BITTIMING, &dbt, sizeof(dbt));
+    can_ctrlmode cm{};
+    cm.mask = CAN_CTRLMODE_FD;
+    cm.flags = CAN_CTRLMODE_FD;
+    req.add(IFLA_CAN_CTRLMODE, &cm, sizeof(cm));
+  }
+  req.add(IFLA_CAN_RESTART_MS, &restart_ms, sizeof(restart_ms));
+  req.end_nest(data);
+  req.end_nest(linkinfo);
+  int e = netlink_transact(req);
+  if (e != 0) return "configuring bit timing of '" + name + "' failed: " + errno_text(e);
+  NetlinkRequest up(RTM_NEWLINK, 0);
+  up.info()->ifi_family = AF_UNSPEC;
+  up.info()->ifi_index = static_cast<int>(index);
+  up.info()->ifi_flags = IFF_UP;
+  up.info()->ifi_change = IFF_UP;
+  e = netlink_transact(up);
+  if (e != 0) return "setting '" + name + "' up failed: " + errno_text(e);
   return {};
 }
 

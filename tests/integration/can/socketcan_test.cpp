@@ -3,7 +3,12 @@
 // interoperability). Built as one static executable so it runs inside a bare initramfs under QEMU
 // (qemu/run_socketcan_qemu.sh), or natively where the host kernel has PF_CAN and vcan.
 #include <fcntl.h>
+#include <linux/netlink.h>
+#include <linux/pkt_sched.h>
+#include <linux/rtnetlink.h>
+#include <net/if.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -113,6 +118,137 @@ TEST(SocketCan, KernelReceiveQueueDropsAreCounted) {
   const BusCounters c = rx->counters();
   EXPECT_GT(c.rx_overflow, 0U);
   EXPECT_EQ(received + c.rx_overflow, static_cast<std::uint64_t>(sent) + 1);
+}
+
+// An emulated SJA1000 controller (QEMU kvaser_pci on a QEMU CAN bus; classic CAN only): the real driver
+// path with a transmit queue of txqueuelen 10 in front of a one-frame hardware buffer, so ENOBUFS happens.
+class SocketCanController : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (if_nametoindex("can0") == 0 || if_nametoindex("can1") == 0) {
+      GTEST_SKIP() << "no CAN controllers can0/can1 (QEMU runs this with two kvaser_pci devices)";
+    }
+    ASSERT_EQ(SocketCan::configure_controller("can0", 1'000'000, 0, 100), "");
+    ASSERT_EQ(SocketCan::configure_controller("can1", 1'000'000, 0, 100), "");
+  }
+  static std::unique_ptr<SocketCan> open(const char* name, int retries) {
+    SocketCanConfig c;
+    c.interface = name;
+    c.fd = false;
+    c.enobufs_retries = retries;
+    c.enobufs_wait_ns = 500'000;
+    auto r = SocketCan::open(c);
+    EXPECT_NE(r.bus, nullptr) << r.error;
+    return std::move(r.bus);
+  }
+};
+
+Frame eight_bytes(std::uint32_t id, int n) {
+  Frame f;
+  f.id = id;
+  f.len = 8;
+  f.data.fill(static_cast<std::uint8_t>(n));
+  return f;
+}
+
+TEST_F(SocketCanController, FramesCrossTheBusBetweenTwoControllers) {
+  auto tx = open("can0", 5);
+  auto rx = open("can1", 5);
+  ASSERT_EQ(tx->send(eight_bytes(0x321, 9)), Status::kOk);
+  Received r;
+  ASSERT_EQ(rx->receive(r, 1s), Status::kOk);
+  EXPECT_EQ(r.frame, eight_bytes(0x321, 9));
+}
+
+// A root pfifo qdisc with limit 0 cannot queue anything and, unlike a non-empty limit, cannot be bypassed:
+// every frame written to the interface fails with ENOBUFS, exactly what a full device queue returns.
+std::string attach_zero_length_fifo(const char* ifname) {
+  struct {
+    nlmsghdr hdr;
+    tcmsg tc;
+    char attrs[64];
+  } req{};
+  req.hdr.nlmsg_len = NLMSG_LENGTH(sizeof(tcmsg));
+  req.hdr.nlmsg_type = RTM_NEWQDISC;
+  req.hdr.nlmsg_flags = NLM_F_REQUEST | NLM_F_ACK | NLM_F_CREATE | NLM_F_REPLACE;
+  req.tc.tcm_family = AF_UNSPEC;
+  req.tc.tcm_ifindex = static_cast<int>(if_nametoindex(ifname));
+  req.tc.tcm_handle = 0x10000;
+  req.tc.tcm_parent = TC_H_ROOT;
+  const auto add = [&](std::uint16_t type, const void* data, std::size_t len) {
+    auto* a = reinterpret_cast<rtattr*>(reinterpret_cast<char*>(&req) + NLMSG_ALIGN(req.hdr.nlmsg_len));
+    a->rta_type = type;
+    a->rta_len = static_cast<std::uint16_t>(RTA_LENGTH(len));
+    std::memcpy(RTA_DATA(a), data, len);
+    req.hdr.nlmsg_len = NLMSG_ALIGN(req.hdr.nlmsg_len) + RTA_ALIGN(a->rta_len);
+  };
+  add(TCA_KIND, "pfifo", 6);
+  const tc_fifo_qopt opt{0};
+  add(TCA_OPTIONS, &opt, sizeof(opt));
+  const int sock = socket(AF_NETLINK, SOCK_RAW, NETLINK_ROUTE);
+  if (sock < 0) return std::strerror(errno);
+  sockaddr_nl addr{};
+  addr.nl_family = AF_NETLINK;
+  std::string result;
+  if (sendto(sock, &req, req.hdr.nlmsg_len, 0, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) < 0) {
+    result = std::strerror(errno);
+  } else {
+    alignas(nlmsghdr) char reply[512];
+    const ssize_t n = recv(sock, reply, sizeof(reply), 0);
+    const auto* h = reinterpret_cast<const nlmsghdr*>(reply);
+    if (n < 0) {
+      result = std::strerror(errno);
+    } else if (h->nlmsg_type == NLMSG_ERROR && static_cast<const nlmsgerr*>(NLMSG_DATA(h))->error != 0) {
+      result = std::strerror(-static_cast<const nlmsgerr*>(NLMSG_DATA(h))->error);
+    }
+  }
+  close(sock);
+  return result;
+}
+
+class SocketCanFullQueue : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(SocketCan::create_vcan("vcanfull"), "");
+    ASSERT_EQ(attach_zero_length_fifo("vcanfull"), "");
+  }
+  static std::unique_ptr<SocketCan> open(int retries, std::int64_t wait_ns) {
+    SocketCanConfig c;
+    c.interface = "vcanfull";
+    c.enobufs_retries = retries;
+    c.enobufs_wait_ns = wait_ns;
+    auto r = SocketCan::open(c);
+    EXPECT_NE(r.bus, nullptr) << r.error;
+    return std::move(r.bus);
+  }
+};
+
+TEST_F(SocketCanFullQueue, WithoutRetriesTheSendFailsAtOnceAndIsCounted) {
+  auto tx = open(0, 1'000'000);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(tx->send(eight_bytes(0x100, i)), Status::kBufferFull);
+  const BusCounters c = tx->counters();
+  EXPECT_EQ(c.tx_buffer_full, 5U);
+  EXPECT_EQ(c.tx_dropped, 5U);
+  EXPECT_EQ(c.tx_retries, 0U);
+  EXPECT_EQ(c.tx_frames, 0U);
+}
+
+TEST_F(SocketCanFullQueue, RetriesAreBoundedInNumberAndTime) {
+  constexpr int kRetries = 4;
+  constexpr std::int64_t kWaitNs = 2'000'000;
+  auto tx = open(kRetries, kWaitNs);
+  timespec t0{};
+  timespec t1{};
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  EXPECT_EQ(tx->send(eight_bytes(0x100, 1)), Status::kBufferFull);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  const std::int64_t elapsed = (t1.tv_sec - t0.tv_sec) * 1'000'000'000LL + (t1.tv_nsec - t0.tv_nsec);
+  const BusCounters c = tx->counters();
+  EXPECT_EQ(c.tx_retries, static_cast<std::uint64_t>(kRetries));
+  EXPECT_EQ(c.tx_buffer_full, 1U);
+  EXPECT_EQ(c.tx_dropped, 1U);
+  EXPECT_GE(elapsed, kRetries * kWaitNs);       // it really waited between tries ...
+  EXPECT_LT(elapsed, 20 * kRetries * kWaitNs);  // ... and gave up
 }
 
 // candump (can-utils) records what focrt sends; focrt's reader must parse candump's own log into exactly the

@@ -37,7 +37,10 @@ busybox=/bin/busybox  # busybox-static: the initramfs has no libc
 mkdir -p "$cache"
 kernel="$cache/vmlinux"
 moddir="$cache/modules"
-if [[ ! -s $kernel || ! -d $moddir ]]; then
+modules=(can-dev vcan can can-raw sja1000 kvaser_pci)
+have_modules=1
+for m in "${modules[@]}"; do [[ -f $moddir/$m.ko ]] || have_modules=0; done
+if [[ ! -s $kernel ]] || ((!have_modules)); then
   # The generic flavour: the cloud flavour is built without CAN.
   pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}')
   if [[ -z $pkg ]]; then
@@ -67,7 +70,7 @@ if [[ ! -s $kernel || ! -d $moddir ]]; then
     cp "$vmlinuz" "$kernel"
   fi
   mkdir -p "$moddir.tmp"
-  for m in can-dev vcan can can-raw; do
+  for m in "${modules[@]}"; do
     f=$(find "$cache/root/lib/modules" -name "$m.ko*" | head -1)
     [[ -n $f ]] || { log "module $m missing from $pkg"; exit 1; }
     case $f in
@@ -107,7 +110,9 @@ fi
 
 log "booting $(basename "$kernel") under qemu-system-x86_64"
 rc=0
+# Two emulated SJA1000 controllers (kvaser_pci) on one QEMU CAN bus become can0 and can1.
 timeout "$timeout_s" qemu-system-x86_64 -m 512 -nographic -no-reboot -no-user-config -nodefaults -serial stdio \
+  -object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0 \
   -kernel "$kernel" -initrd "$work/initrd.cpio" -append "console=ttyS0 quiet panic=-1" \
   </dev/null >"$work/console.raw" 2>&1 || rc=$?
 tr -d '\r' <"$work/console.raw" >"$work/console.log"

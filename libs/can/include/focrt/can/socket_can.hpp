@@ -36,6 +36,12 @@ class SocketCan final : public Bus {
   // CAP_NET_ADMIN). An existing interface of that name is only set up. Empty on success, else the reason.
   [[nodiscard]] static std::string create_vcan(const std::string& name, std::uint32_t mtu = 72);
 
+  // Sets the bit rates of a CAN controller interface and brings it up (rtnetlink, like `ip link set NAME up
+  // type can bitrate N [dbitrate M fd on] restart-ms R`; needs CAP_NET_ADMIN). data_bps 0 = classic CAN.
+  // Empty on success, else the reason.
+  [[nodiscard]] static std::string configure_controller(const std::string& name, std::uint32_t nominal_bps,
+                                                        std::uint32_t data_bps, std::uint32_t restart_ms);
+
   ~SocketCan() override;
 
   [[nodiscard]] Status send(const Frame& frame) override;
