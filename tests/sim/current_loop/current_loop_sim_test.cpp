@@ -263,3 +263,34 @@ TEST(CurrentLoopSim, SixStepTorqueRippleIsFarLargerThanFocs) {
   EXPECT_LT(r_foc, 0.02);
   EXPECT_GT(r_six, 10.0 * r_foc);
 }
+
+TEST(CurrentLoopSim, FloatControllerOnFloatPlantMeetsTheSameSpec) {
+  fs::CurrentLoopSimConfig<float> c;
+  c.locked_speed_mech_rad_s = 0.0f;
+  const float bw = fs::measure_q_bandwidth_Hz(c, 5.0f, 200.0f, 20000.0f);
+  EXPECT_NEAR(bw, 2000.0f, 200.0f);
+  fs::CurrentLoopSim<float> sim(c);
+  std::vector<float> iq;
+  for (int k = 0; k < 800; ++k) {
+    sim.step({0.0f, 10.0f});
+    iq.push_back(sim.true_current_dq().q);
+  }
+  const auto m = fs::step_metrics(iq, 0, 0.0f, 10.0f, 25e-6f);
+  EXPECT_LE(m.overshoot, 0.05f);
+  EXPECT_LT(m.steady_state_error, 0.005f);
+}
+
+TEST(CurrentLoopSim, MeasurementNoiseDoesNotShiftTheSteadyStateCurrent) {
+  // 0.2 A rms ADC noise (about 7 LSB): the loop averages it out; the mean current stays on the reference.
+  auto c = standstill();
+  c.current_noise_rms_A = 0.2;
+  fs::CurrentLoopSim<double> sim(c);
+  for (int k = 0; k < 400; ++k) sim.step({0.0, 8.0});
+  double mean = 0.0;
+  const int n = 4000;
+  for (int k = 0; k < n; ++k) {
+    sim.step({0.0, 8.0});
+    mean += sim.true_current_dq().q / n;
+  }
+  EXPECT_NEAR(mean, 8.0, 0.02);
+}
