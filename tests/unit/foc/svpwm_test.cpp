@@ -88,6 +88,21 @@ TYPED_TEST(SvpwmTest, SectorNumberFollowsSixtyDegreeWedgesFromPhaseA) {
       EXPECT_EQ(svpwm_sector(polar<T>(5.0, deg * test::kPiD / 180.0)), k) << deg;
     }
   }
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{}), 1);
+}
+
+// Exactly on a sector edge the vector belongs to the sector it opens: [(k-1)*60, k*60).
+TYPED_TEST(SvpwmTest, SectorEdgesBelongToTheSectorTheyOpen) {
+  using T = TypeParam;
+  const T h = std::sqrt(T(3));  // beta/alpha on the 60-degree lines, formed in T as the code does
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(1), T(0)}), 1);
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(1), h}), 2);
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(-1), h}), 3);
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(-1), T(0)}), 4);
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(-1), -h}), 5);
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(1), -h}), 6);
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(0), T(1)}), 2);
+  EXPECT_EQ(svpwm_sector(AlphaBeta<T>{T(0), T(-1)}), 5);
 }
 
 // The inscribed circle |v| = Vbus/sqrt(3) touches the hexagon mid-sector: there T0 = 0, one leg is on for

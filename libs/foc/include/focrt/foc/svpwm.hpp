@@ -55,18 +55,18 @@ inline constexpr std::array<T, 6> kSectorSin{T(0), kSqrt3Over2<T>,  kSqrt3Over2<
 
 }  // namespace detail
 
-// RT: sector 1..6 of a stationary-frame vector, by comparisons only (no atan2). The zero vector is sector 1.
+// RT: sector 1..6 of a stationary-frame vector, by comparisons only (no atan2). Sector k is the half-open
+// wedge [(k-1)*60, k*60) degrees; the zero vector is sector 1.
 template <typename T>
 [[nodiscard]] inline int svpwm_sector(const AlphaBeta<T>& v) {
   const T s3a = kSqrt3<T> * v.alpha;
-  if (v.beta >= T(0)) {
-    if (v.beta < s3a) return 1;   // 0..60
-    if (v.beta < -s3a) return 3;  // 120..180
-    return 2;                     // 60..120
-  }
-  if (-v.beta <= s3a) return 6;   // 300..360
-  if (-v.beta <= -s3a) return 4;  // 180..240
-  return 5;                       // 240..300
+  if (v.beta >= T(0) && v.beta < s3a) return 1;     // [0, 60)
+  if (v.beta >= s3a && v.beta > -s3a) return 2;     // [60, 120)
+  if (v.beta > T(0)) return 3;                      // [120, 180)
+  if (v.beta == T(0) && v.alpha == T(0)) return 1;  // zero vector
+  if (v.beta > s3a) return 4;                       // [180, 240)
+  if (v.beta < -s3a) return 5;                      // [240, 300)
+  return 6;                                         // [300, 360)
 }
 
 // RT: the linear-region limit |v| <= Vbus/sqrt(3) (inscribed circle).
