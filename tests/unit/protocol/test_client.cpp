@@ -15,19 +15,19 @@ using test::from_hex;
 using test::RecordingHandler;
 using test::to_hex;
 
-TEST(Client, StopWritesModeZero) {
+TEST(ProtocolClient, StopWritesModeZero) {
   FrameWriter w;
   ASSERT_TRUE(add_stop(w));
   EXPECT_EQ(to_hex(w.data()), "010000");
 }
 
-TEST(Client, BrakeWritesModeFifteen) {
+TEST(ProtocolClient, BrakeWritesModeFifteen) {
   FrameWriter w;
   ASSERT_TRUE(add_brake(w));
   EXPECT_EQ(to_hex(w.data()), "01000f");
 }
 
-TEST(Client, CurrentCommandWritesModeNineThenQAndD) {
+TEST(ProtocolClient, CurrentCommandWritesModeNineThenQAndD) {
   FrameWriter w;
   CurrentCommand<double> c;
   c.q_current_A = 1.5;
@@ -38,7 +38,7 @@ TEST(Client, CurrentCommandWritesModeNineThenQAndD) {
   EXPECT_EQ(to_hex(w.data()), "010009061c0f00fdff");  // 1.5 A -> 15, -0.3 A -> -3 at 0.1 A
 }
 
-TEST(Client, PositionCommandSplitsRunsAtMissingRegistersAndResolutionChanges) {
+TEST(ProtocolClient, PositionCommandSplitsRunsAtMissingRegistersAndResolutionChanges) {
   FrameWriter w;
   PositionCommand<double> c;
   c.position_rev = 0.5;
@@ -67,7 +67,7 @@ TEST(Client, PositionCommandSplitsRunsAtMissingRegistersAndResolutionChanges) {
   EXPECT_EQ(p.value(ops[4], 0).integer, 100);  // 0.1 s / 0.001
 }
 
-TEST(Client, NanFieldIsSentAsTheNotSetCode) {
+TEST(ProtocolClient, NanFieldIsSentAsTheNotSetCode) {
   FrameWriter w;
   PositionCommand<double> c;
   c.position_rev = std::numeric_limits<double>::quiet_NaN();
@@ -77,7 +77,7 @@ TEST(Client, NanFieldIsSentAsTheNotSetCode) {
   EXPECT_EQ(to_hex(w.data()), "01000a05200080");  // -32768
 }
 
-TEST(Client, BuilderThatDoesNotFitLeavesTheFrameUntouched) {
+TEST(ProtocolClient, BuilderThatDoesNotFitLeavesTheFrameUntouched) {
   FrameWriter w;
   const std::vector<Value> filler(14, Value::float32(0.0f));
   ASSERT_TRUE(w.add_values(BlockKind::kWrite, 0x40, filler));  // 59 bytes
@@ -89,7 +89,7 @@ TEST(Client, BuilderThatDoesNotFitLeavesTheFrameUntouched) {
   EXPECT_EQ(w.size(), before);
 }
 
-TEST(Client, FullFloatPositionCommandAndDefaultQueryFitOneFrame) {
+TEST(ProtocolClient, FullFloatPositionCommandAndDefaultQueryFitOneFrame) {
   PositionCommand<double> c;
   c.position_rev = 1.0;
   c.velocity_rev_s = 2.0;
@@ -107,7 +107,7 @@ TEST(Client, FullFloatPositionCommandAndDefaultQueryFitOneFrame) {
   EXPECT_LE(w.size(), 64u);
 }
 
-TEST(Client, CommandThroughTheServerArrivesWithinOneLsb) {
+TEST(ProtocolClient, CommandThroughTheServerArrivesWithinOneLsb) {
   RecordingHandler h;
   RegisterServer<RecordingHandler, double> s(h, 3);
   PositionCommand<double> c;
@@ -127,7 +127,7 @@ TEST(Client, CommandThroughTheServerArrivesWithinOneLsb) {
   EXPECT_NEAR(h.writes[3].second, 0.7, 1.0 / 32767.0);
 }
 
-TEST(Client, QueryRepliesFillTheServoState) {
+TEST(ProtocolClient, QueryRepliesFillTheServoState) {
   RecordingHandler h;
   h.telemetry = {{reg::kMode, 10.0},   {reg::kPosition, 0.25},         {reg::kVelocity, -2.0},
                  {reg::kTorque, 0.75}, {reg::kQCurrent, 3.5},          {reg::kDCurrent, -0.5},
@@ -157,14 +157,14 @@ TEST(Client, QueryRepliesFillTheServoState) {
   EXPECT_EQ(st.read_errors, 0);
 }
 
-TEST(Client, MalformedReplyLeavesTheStateUntouched) {
+TEST(ProtocolClient, MalformedReplyLeavesTheStateUntouched) {
   ServoState<double> st;
   EXPECT_FALSE(parse_servo_reply(from_hex("2404000a00"), st).ok());
   EXPECT_FALSE(st.mode.has_value());
   EXPECT_TRUE(std::isnan(st.position_rev));
 }
 
-TEST(Diagnostic, LongTextIsSplitAcrossFramesAndReassembles) {
+TEST(ProtocolDiagnostic, LongTextIsSplitAcrossFramesAndReassembles) {
   std::string text;
   for (int i = 0; i < 150; ++i) text.push_back(static_cast<char>('a' + i % 26));
   std::string reassembled;

@@ -32,7 +32,7 @@ QueryFormat documented_query() {
   return q;
 }
 
-TEST(MoteusExample, CommandBuildersProduceTheDocumentedCommandFrame) {
+TEST(ProtocolMoteusExample, CommandBuildersProduceTheDocumentedCommandFrame) {
   PositionCommand<double> c;
   c.position_rev = 3.456 / 360.0;
   c.velocity_rev_s = 25.92 / 360.0;
@@ -44,7 +44,7 @@ TEST(MoteusExample, CommandBuildersProduceTheDocumentedCommandFrame) {
   EXPECT_EQ(w.finish().size(), 16u);  // already a CAN-FD length: no padding
 }
 
-TEST(MoteusExample, DocumentedCommandFrameParsesToTheAnnotatedOperations) {
+TEST(ProtocolMoteusExample, DocumentedCommandFrameParsesToTheAnnotatedOperations) {
   ParsedFrame f;
   ASSERT_TRUE(f.parse(from_hex(kCommandHex)).ok());
   const auto ops = f.operations();
@@ -76,7 +76,7 @@ TEST(MoteusExample, DocumentedCommandFrameParsesToTheAnnotatedOperations) {
   EXPECT_EQ(ops[3].count, 3u);
 }
 
-TEST(MoteusExample, DocumentedReplyDecodesToTheAnnotatedState) {
+TEST(ProtocolMoteusExample, DocumentedReplyDecodesToTheAnnotatedState) {
   ServoState<double> s;
   ASSERT_TRUE(parse_servo_reply(from_hex(kReplyHex), s).ok());
   ASSERT_TRUE(s.mode.has_value());
@@ -120,7 +120,7 @@ struct DocumentedServo {
   }
 };
 
-TEST(MoteusExample, ServerAnswersTheDocumentedCommandWithTheDocumentedReply) {
+TEST(ProtocolMoteusExample, ServerAnswersTheDocumentedCommandWithTheDocumentedReply) {
   DocumentedServo servo;
   RegisterServer<DocumentedServo, double> server(servo, 1);
   const auto cmd = from_hex(kCommandHex);

@@ -22,22 +22,22 @@ ParseStatus parse(const std::vector<std::uint8_t>& bytes) {
   return st;
 }
 
-TEST(Parser, RejectsAnEmptyFrame) {
+TEST(ProtocolParser, RejectsAnEmptyFrame) {
   EXPECT_EQ(parse({}).error, ParseError::kEmpty);
 }
 
-TEST(Parser, RejectsMoreThanSixtyFourBytes) {
+TEST(ProtocolParser, RejectsMoreThanSixtyFourBytes) {
   EXPECT_EQ(parse(std::vector<std::uint8_t>(65, 0x50)).error, ParseError::kOversize);
   EXPECT_TRUE(parse(std::vector<std::uint8_t>(64, 0x50)).ok());
 }
 
-TEST(Parser, AllNopFrameIsValidAndEmpty) {
+TEST(ProtocolParser, AllNopFrameIsValidAndEmpty) {
   ParsedFrame f;
   EXPECT_TRUE(f.parse(from_hex("505050")).ok());
   EXPECT_TRUE(f.operations().empty());
 }
 
-TEST(Parser, RejectsATruncatedVaruintAtItsOffset) {
+TEST(ProtocolParser, RejectsATruncatedVaruintAtItsOffset) {
   // read int16, varuint count 0x80... runs off the end
   const ParseStatus st = parse(from_hex("1480"));
   EXPECT_EQ(st.error, ParseError::kTruncatedVaruint);
@@ -45,11 +45,11 @@ TEST(Parser, RejectsATruncatedVaruintAtItsOffset) {
   EXPECT_EQ(parse(from_hex("13")).error, ParseError::kTruncatedVaruint);  // start register missing
 }
 
-TEST(Parser, RejectsAnOverlongVaruint) {
+TEST(ProtocolParser, RejectsAnOverlongVaruint) {
   EXPECT_EQ(parse(from_hex("118080808080")).error, ParseError::kOverlongVaruint);
 }
 
-TEST(Parser, RejectsValuesRunningPastTheFrameEnd) {
+TEST(ProtocolParser, RejectsValuesRunningPastTheFrameEnd) {
   // write 3 x int16 at 0x20 but only 5 value bytes
   const ParseStatus st = parse(from_hex("072060002001ff"));
   EXPECT_EQ(st.error, ParseError::kTruncatedSubframe);
@@ -58,11 +58,11 @@ TEST(Parser, RejectsValuesRunningPastTheFrameEnd) {
   EXPECT_EQ(parse(from_hex("0c7f2000000000")).error, ParseError::kTruncatedSubframe);
 }
 
-TEST(Parser, RejectsStreamBytesRunningPastTheFrameEnd) {
+TEST(ProtocolParser, RejectsStreamBytesRunningPastTheFrameEnd) {
   EXPECT_EQ(parse(from_hex("40010a616263")).error, ParseError::kTruncatedSubframe);
 }
 
-TEST(Parser, RejectsUnknownSubframeTypes) {
+TEST(ProtocolParser, RejectsUnknownSubframeTypes) {
   for (const char* hex : {"32", "33", "3f", "43", "4f", "51", "60", "7f", "8001"}) {
     EXPECT_EQ(parse(from_hex(hex)).error, ParseError::kUnknownSubframe) << hex;
   }
@@ -71,28 +71,28 @@ TEST(Parser, RejectsUnknownSubframeTypes) {
   EXPECT_EQ(st.offset, 3u);
 }
 
-TEST(Parser, RejectsAZeroVaruintCount) {
+TEST(ProtocolParser, RejectsAZeroVaruintCount) {
   EXPECT_EQ(parse(from_hex("140000")).error, ParseError::kZeroCount);
 }
 
-TEST(Parser, RejectsAReadTooLargeForAnyReply) {
+TEST(ProtocolParser, RejectsAReadTooLargeForAnyReply) {
   EXPECT_EQ(parse(from_hex("104100")).error, ParseError::kCountTooLarge);  // 65 registers
 }
 
-TEST(Parser, RejectsARegisterRangePastThirtyTwoBits) {
+TEST(ProtocolParser, RejectsARegisterRangePastThirtyTwoBits) {
   // read 2 x int8 starting at 0xffffffff
   EXPECT_EQ(parse(from_hex("12ffffffff0f")).error, ParseError::kRegisterOverflow);
   EXPECT_TRUE(parse(from_hex("11ffffffff0f")).ok());
 }
 
-TEST(Parser, RejectsMoreOperationsThanTheListHolds) {
+TEST(ProtocolParser, RejectsMoreOperationsThanTheListHolds) {
   ParsedFrameN<2> f;
   EXPECT_EQ(f.parse(from_hex("110011011102")).error, ParseError::kTooManyOperations);
   EXPECT_TRUE(f.operations().empty());
   EXPECT_TRUE(f.parse(from_hex("1100110150")).ok());
 }
 
-TEST(Parser, RejectsATunnelSubframeSharingItsFrame) {
+TEST(ProtocolParser, RejectsATunnelSubframeSharingItsFrame) {
   EXPECT_EQ(parse(from_hex("110040010141")).error, ParseError::kStreamNotAlone);
   EXPECT_EQ(parse(from_hex("420140"
                            "1100"))
@@ -101,7 +101,7 @@ TEST(Parser, RejectsATunnelSubframeSharingItsFrame) {
   EXPECT_TRUE(parse(from_hex("42014050505050")).ok());
 }
 
-TEST(Parser, DecodesErrorAndStreamSubframes) {
+TEST(ProtocolParser, DecodesErrorAndStreamSubframes) {
   ParsedFrame f;
   ASSERT_TRUE(f.parse(from_hex("3001023105065050")).ok());
   ASSERT_EQ(f.operations().size(), 2u);
@@ -116,7 +116,7 @@ TEST(Parser, DecodesErrorAndStreamSubframes) {
   EXPECT_EQ(bytes[2], 'c');
 }
 
-TEST(Parser, EveryTruncationOfAValidFrameIsHandledWithoutOverrun) {
+TEST(ProtocolParser, EveryTruncationOfAValidFrameIsHandledWithoutOverrun) {
   // Under ASan: cutting the documented command at every length must never read past the cut.
   const auto full = from_hex("01000a07206000200150ff140400130d");
   const std::vector<std::size_t> boundaries = {3, 11, 14};  // ends of whole subframes
@@ -127,7 +127,7 @@ TEST(Parser, EveryTruncationOfAValidFrameIsHandledWithoutOverrun) {
   }
 }
 
-TEST(Parser, RandomBytesNeverCrashAndFailuresYieldNoOperations) {
+TEST(ProtocolParser, RandomBytesNeverCrashAndFailuresYieldNoOperations) {
   std::mt19937 rng(42);
   std::uniform_int_distribution<int> len(0, 70);
   std::uniform_int_distribution<int> byte(0, 255);

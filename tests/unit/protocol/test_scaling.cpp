@@ -63,13 +63,13 @@ double documented_lsb(Scaling s, ValueType t) {
   return kDocumentedLsb.at(s)[static_cast<std::size_t>(t)];
 }
 
-TEST(RegisterMap, IsSortedAndUnique) {
+TEST(ProtocolRegisterMap, IsSortedAndUnique) {
   for (std::size_t i = 1; i < kRegisterMap.size(); ++i) {
     EXPECT_LT(kRegisterMap[i - 1].number, kRegisterMap[i].number);
   }
 }
 
-TEST(RegisterMap, EveryRegisterHasTheDocumentedScalingClass) {
+TEST(ProtocolRegisterMap, EveryRegisterHasTheDocumentedScalingClass) {
   EXPECT_EQ(kRegisterMap.size(), kDocumentedClass.size());
   for (const auto& [number, cls] : kDocumentedClass) {
     const RegisterInfo* r = find_register(number);
@@ -78,7 +78,7 @@ TEST(RegisterMap, EveryRegisterHasTheDocumentedScalingClass) {
   }
 }
 
-TEST(RegisterMap, TelemetryIsReadOnlyAndCommandsAreWritable) {
+TEST(ProtocolRegisterMap, TelemetryIsReadOnlyAndCommandsAreWritable) {
   for (const std::uint16_t ro : {0x001, 0x002, 0x003, 0x004, 0x005, 0x006, 0x007, 0x00a, 0x00b, 0x00d, 0x00e,
                                  0x00f, 0x100, 0x101, 0x102}) {
     EXPECT_TRUE(find_register(ro)->readable());
@@ -91,13 +91,13 @@ TEST(RegisterMap, TelemetryIsReadOnlyAndCommandsAreWritable) {
   EXPECT_FALSE(find_register(0x130)->readable());  // set output nearest is write-only
 }
 
-TEST(RegisterMap, UnknownRegistersAreNotFound) {
+TEST(ProtocolRegisterMap, UnknownRegistersAreNotFound) {
   EXPECT_EQ(find_register(0x008), nullptr);
   EXPECT_EQ(find_register(0x013), nullptr);
   EXPECT_EQ(find_register(0xffffffff), nullptr);
 }
 
-TEST(Scaling, RandomValuesRoundTripWithinHalfAnLsbForEveryRegisterAndIntegerType) {
+TEST(ProtocolScaling, RandomValuesRoundTripWithinHalfAnLsbForEveryRegisterAndIntegerType) {
   std::mt19937_64 rng(1234);
   for (const RegisterInfo& r : kRegisterMap) {
     for (const ValueType t : kIntTypes) {
@@ -114,7 +114,7 @@ TEST(Scaling, RandomValuesRoundTripWithinHalfAnLsbForEveryRegisterAndIntegerType
   }
 }
 
-TEST(Scaling, FloatSubframesCarryTheValueUnscaled) {
+TEST(ProtocolScaling, FloatSubframesCarryTheValueUnscaled) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> dist(-1000.0, 1000.0);
   for (const RegisterInfo& r : kRegisterMap) {
@@ -126,7 +126,7 @@ TEST(Scaling, FloatSubframesCarryTheValueUnscaled) {
   }
 }
 
-TEST(Scaling, FloatScalarRoundTripsWithinAnLsbForInt8AndInt16) {
+TEST(ProtocolScaling, FloatScalarRoundTripsWithinAnLsbForInt8AndInt16) {
   // The MCU scales in float: int8/int16 LSBs are far above float resolution at their ranges.
   std::mt19937 rng(5);
   for (const RegisterInfo& r : kRegisterMap) {
@@ -143,7 +143,7 @@ TEST(Scaling, FloatScalarRoundTripsWithinAnLsbForInt8AndInt16) {
   }
 }
 
-TEST(Scaling, KnownValuesEncodeToTheDocumentedIntegers) {
+TEST(ProtocolScaling, KnownValuesEncodeToTheDocumentedIntegers) {
   // registers.md: int16 position 1 LSB = 0.0001 rev; int8 voltage 0.5 V; int8 power 10 W.
   EXPECT_EQ(encode_value<double>(Scaling::kPosition, ValueType::kInt16, 0.0096).integer, 96);
   EXPECT_EQ(encode_value<double>(Scaling::kVoltage, ValueType::kInt8, 12.0).integer, 24);
@@ -151,7 +151,7 @@ TEST(Scaling, KnownValuesEncodeToTheDocumentedIntegers) {
   EXPECT_EQ(encode_value<double>(Scaling::kPwm, ValueType::kInt16, 1.0).integer, 32767);
 }
 
-TEST(Scaling, NanEncodesAsTheMostNegativeIntegerAndDecodesBack) {
+TEST(ProtocolScaling, NanEncodesAsTheMostNegativeIntegerAndDecodesBack) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const auto& [s, lsbs] : kDocumentedLsb) {
     if (s == Scaling::kInt) continue;
@@ -164,7 +164,7 @@ TEST(Scaling, NanEncodesAsTheMostNegativeIntegerAndDecodesBack) {
   }
 }
 
-TEST(Scaling, OutOfRangeSaturatesAtMaxAndAtMinPlusOneNeverWrapping) {
+TEST(ProtocolScaling, OutOfRangeSaturatesAtMaxAndAtMinPlusOneNeverWrapping) {
   const double inf = std::numeric_limits<double>::infinity();
   for (const auto& [s, lsbs] : kDocumentedLsb) {
     if (s == Scaling::kInt) continue;
@@ -183,7 +183,7 @@ TEST(Scaling, OutOfRangeSaturatesAtMaxAndAtMinPlusOneNeverWrapping) {
   }
 }
 
-TEST(Scaling, PlainIntegersAreExactWithoutNanMeaning) {
+TEST(ProtocolScaling, PlainIntegersAreExactWithoutNanMeaning) {
   EXPECT_EQ(encode_value<double>(Scaling::kInt, ValueType::kInt8, 10.0).integer, 10);
   EXPECT_EQ(decode_value<double>(Scaling::kInt, Value::int8(-128)), -128.0);
   EXPECT_EQ(decode_value<double>(Scaling::kInt, Value::int32(0x010304)), 66308.0);

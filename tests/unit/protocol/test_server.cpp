@@ -18,7 +18,7 @@ using test::to_hex;
 
 using Server = RegisterServer<RecordingHandler, double>;
 
-TEST(Server, AppliesWritesInFrameOrderBetweenBeginAndEnd) {
+TEST(ProtocolServer, AppliesWritesInFrameOrderBetweenBeginAndEnd) {
   RecordingHandler h;
   Server s(h, 1);
   const ServeResult r = s.serve(0x0001, from_hex("01000a07206000200150ff"));
@@ -33,7 +33,7 @@ TEST(Server, AppliesWritesInFrameOrderBetweenBeginAndEnd) {
   EXPECT_EQ(r.writes_applied, 4);
 }
 
-TEST(Server, AppliesNothingOfAFrameWithATrailingDefect) {
+TEST(ProtocolServer, AppliesNothingOfAFrameWithATrailingDefect) {
   const std::vector<std::string> bad = {
       "01000a07206000200150ff33",    // unknown subframe after valid writes
       "01000a0720600020015",         // values cut short (odd nibble dropped -> 10 bytes)
@@ -56,7 +56,7 @@ TEST(Server, AppliesNothingOfAFrameWithATrailingDefect) {
   EXPECT_EQ(h.calls(), 0);
 }
 
-TEST(Server, SendsNoReplyWithoutTheReplyBitButStillApplies) {
+TEST(ProtocolServer, SendsNoReplyWithoutTheReplyBitButStillApplies) {
   RecordingHandler h;
   h.telemetry = {{reg::kMode, 10.0}};
   Server s(h, 1);
@@ -66,7 +66,7 @@ TEST(Server, SendsNoReplyWithoutTheReplyBitButStillApplies) {
   EXPECT_TRUE(h.reads.empty());
 }
 
-TEST(Server, IgnoresFramesForOtherIds) {
+TEST(ProtocolServer, IgnoresFramesForOtherIds) {
   RecordingHandler h;
   Server s(h, 1);
   const ServeResult r = s.serve(0x8002, from_hex("01000a"));
@@ -74,7 +74,7 @@ TEST(Server, IgnoresFramesForOtherIds) {
   EXPECT_EQ(h.calls(), 0);
 }
 
-TEST(Server, WriteToReadOnlyRegisterGivesAWriteErrorAndNeverReachesTheHandler) {
+TEST(ProtocolServer, WriteToReadOnlyRegisterGivesAWriteErrorAndNeverReachesTheHandler) {
   RecordingHandler h;
   Server s(h, 1);
   const ServeResult r = s.serve(0x8001, from_hex("010105"));  // write int8 position (read-only)
@@ -84,7 +84,7 @@ TEST(Server, WriteToReadOnlyRegisterGivesAWriteErrorAndNeverReachesTheHandler) {
   EXPECT_EQ(r.write_errors, 1);
 }
 
-TEST(Server, WriteToUnknownRegisterGivesAWriteError) {
+TEST(ProtocolServer, WriteToUnknownRegisterGivesAWriteError) {
   RecordingHandler h;
   Server s(h, 1);
   const ServeResult r = s.serve(0x8001, from_hex("010805"));
@@ -92,7 +92,7 @@ TEST(Server, WriteToUnknownRegisterGivesAWriteError) {
   EXPECT_EQ(to_hex(r.reply.first(3)), "300801");
 }
 
-TEST(Server, HandlerRejectionIsReportedAsAWriteError) {
+TEST(ProtocolServer, HandlerRejectionIsReportedAsAWriteError) {
   RecordingHandler h;
   h.reject_register = reg::kMode;
   Server s(h, 1);
@@ -100,7 +100,7 @@ TEST(Server, HandlerRejectionIsReportedAsAWriteError) {
   EXPECT_EQ(to_hex(r.reply.first(3)), "300006");
 }
 
-TEST(Server, InfiniteOrHugeFloatWriteIsRefusedBeforeTheHandler) {
+TEST(ProtocolServer, InfiniteOrHugeFloatWriteIsRefusedBeforeTheHandler) {
   RecordingHandler h;
   Server s(h, 1);
   // write float 0x020 = +inf (0x7f800000), then 0x021 = 1e30 (0x7149f2ca)
@@ -109,7 +109,7 @@ TEST(Server, InfiniteOrHugeFloatWriteIsRefusedBeforeTheHandler) {
   EXPECT_EQ(to_hex(r.reply.first(6)), "302004302104");
 }
 
-TEST(Server, FloatScaleAboveOneIsAcceptedButAboveTheWriteBoundIsRefused) {
+TEST(ProtocolServer, FloatScaleAboveOneIsAcceptedButAboveTheWriteBoundIsRefused) {
   RecordingHandler h;
   Server s(h, 1);
   // write float kp scale (0x023) = 1.5 (0x3fc00000), then kd scale (0x024) = 2000 (0x44fa0000)
@@ -120,7 +120,7 @@ TEST(Server, FloatScaleAboveOneIsAcceptedButAboveTheWriteBoundIsRefused) {
   EXPECT_EQ(to_hex(r.reply.first(3)), "302404");
 }
 
-TEST(Server, NanFloatWritePassesThroughAsNotSet) {
+TEST(ProtocolServer, NanFloatWritePassesThroughAsNotSet) {
   RecordingHandler h;
   Server s(h, 1);
   (void)s.serve(0x0001, from_hex("0d250000c07f"));  // max torque = NaN
@@ -128,7 +128,7 @@ TEST(Server, NanFloatWritePassesThroughAsNotSet) {
   EXPECT_TRUE(std::isnan(h.writes[0].second));
 }
 
-TEST(Server, ConsecutiveReadsOfOneTypeShareOneReplySubframe) {
+TEST(ProtocolServer, ConsecutiveReadsOfOneTypeShareOneReplySubframe) {
   RecordingHandler h;
   h.telemetry = {{0, 10.0}, {1, 0.5}, {2, -1.0}, {3, 0.25}};
   Server s(h, 1);
@@ -143,7 +143,7 @@ TEST(Server, ConsecutiveReadsOfOneTypeShareOneReplySubframe) {
   EXPECT_EQ(f.value(f.operations()[0], 1).integer, 5000);  // 0.5 rev at 0.0001 rev
 }
 
-TEST(Server, UnknownRegisterInsideAReadSplitsTheReplyWithAReadError) {
+TEST(ProtocolServer, UnknownRegisterInsideAReadSplitsTheReplyWithAReadError) {
   RecordingHandler h;
   h.telemetry = {{0x007, 50.0}, {0x00a, 30.0}};
   Server s(h, 1);
@@ -163,7 +163,7 @@ TEST(Server, UnknownRegisterInsideAReadSplitsTheReplyWithAReadError) {
   EXPECT_FLOAT_EQ(f.value(ops[3], 0).real, 30.0f);
 }
 
-TEST(Server, ReadOfAWriteOnlyRegisterGivesAReadError) {
+TEST(ProtocolServer, ReadOfAWriteOnlyRegisterGivesAReadError) {
   RecordingHandler h;
   Server s(h, 1);
   const ServeResult r = s.serve(0x8001, from_hex("11b002"));  // 0x130 set output nearest
@@ -171,7 +171,7 @@ TEST(Server, ReadOfAWriteOnlyRegisterGivesAReadError) {
   EXPECT_EQ(to_hex(r.reply.first(4)), "31b00203");
 }
 
-TEST(Server, ReplyThatWouldExceedSixtyFourBytesIsCutAndFlagged) {
+TEST(ProtocolServer, ReplyThatWouldExceedSixtyFourBytesIsCutAndFlagged) {
   RecordingHandler h;
   for (std::uint16_t reg = 0x020; reg <= 0x02d; ++reg) h.telemetry.emplace_back(reg, 1.0);
   for (std::uint16_t reg = 0x040; reg <= 0x048; ++reg) h.telemetry.emplace_back(reg, 1.0);
@@ -198,7 +198,7 @@ struct EchoStreamHandler : RecordingHandler {
   }
 };
 
-TEST(Server, TunnelDataReachesTheHandlerAndItsOutputComesBackAsServerData) {
+TEST(ProtocolServer, TunnelDataReachesTheHandlerAndItsOutputComesBackAsServerData) {
   EchoStreamHandler h;
   RegisterServer<EchoStreamHandler, double> s(h, 1);
   FrameWriter w;
@@ -213,7 +213,7 @@ TEST(Server, TunnelDataReachesTheHandlerAndItsOutputComesBackAsServerData) {
   EXPECT_EQ(std::string(bytes->begin(), bytes->end()), "OK\r\n");
 }
 
-TEST(Server, PollReplyRespectsTheRequestedMaximum) {
+TEST(ProtocolServer, PollReplyRespectsTheRequestedMaximum) {
   EchoStreamHandler h;
   h.outgoing = "0123456789";
   RegisterServer<EchoStreamHandler, double> s(h, 1);

@@ -19,7 +19,7 @@ std::size_t groups_needed(std::uint32_t v) {
   return bits == 0 ? 1 : (bits + 6) / 7;
 }
 
-TEST(Varuint, BoundaryValuesRoundTripWithExpectedLength) {
+TEST(ProtocolVaruint, BoundaryValuesRoundTripWithExpectedLength) {
   const std::uint32_t values[] = {0u,       1u,       127u,       128u,       16383u,     16384u,
                                   2097151u, 2097152u, 268435455u, 268435456u, 0xffffffffu};
   for (const std::uint32_t v : values) {
@@ -33,7 +33,7 @@ TEST(Varuint, BoundaryValuesRoundTripWithExpectedLength) {
   }
 }
 
-TEST(Varuint, EncodesLeastSignificantGroupFirstWithContinuationBit) {
+TEST(ProtocolVaruint, EncodesLeastSignificantGroupFirstWithContinuationBit) {
   // 300 = 0b10_0101100: low group 0x2c with MSB set, then 0x02.
   std::array<std::uint8_t, 5> buf{};
   ASSERT_EQ(encode_varuint(300, buf), 2u);
@@ -41,14 +41,14 @@ TEST(Varuint, EncodesLeastSignificantGroupFirstWithContinuationBit) {
   EXPECT_EQ(buf[1], 0x02);
 }
 
-TEST(Varuint, DecodeReportsTruncationWhenContinuationRunsOffTheEnd) {
+TEST(ProtocolVaruint, DecodeReportsTruncationWhenContinuationRunsOffTheEnd) {
   const std::vector<std::vector<std::uint8_t>> cases = {{}, {0x80}, {0xff, 0xff}, {0x80, 0x80, 0x80, 0x80}};
   for (const auto& c : cases) {
     EXPECT_EQ(decode_varuint(c).error, VaruintError::kTruncated) << c.size();
   }
 }
 
-TEST(Varuint, DecodeReportsOverlongBeyondFiveBytesOrThirtyTwoBits) {
+TEST(ProtocolVaruint, DecodeReportsOverlongBeyondFiveBytesOrThirtyTwoBits) {
   const std::vector<std::uint8_t> six = {0x80, 0x80, 0x80, 0x80, 0x80, 0x00};
   const std::vector<std::uint8_t> too_big = {0xff, 0xff, 0xff, 0xff, 0x10};  // bit 32 set
   EXPECT_EQ(decode_varuint(six).error, VaruintError::kOverlong);
@@ -57,14 +57,14 @@ TEST(Varuint, DecodeReportsOverlongBeyondFiveBytesOrThirtyTwoBits) {
   EXPECT_EQ(decode_varuint(max).value, 0xffffffffu);
 }
 
-TEST(Varuint, DecodeStopsAtTheFirstByteWithoutContinuation) {
+TEST(ProtocolVaruint, DecodeStopsAtTheFirstByteWithoutContinuation) {
   const std::vector<std::uint8_t> bytes = {0x05, 0xff, 0xff};
   const VaruintDecode d = decode_varuint(bytes);
   EXPECT_EQ(d.value, 5u);
   EXPECT_EQ(d.size, 1u);
 }
 
-TEST(Varuint, EncodeRefusesABufferTooSmallAndWritesNothing) {
+TEST(ProtocolVaruint, EncodeRefusesABufferTooSmallAndWritesNothing) {
   std::array<std::uint8_t, 2> buf{0x11, 0x22};
   EXPECT_EQ(encode_varuint(16384, buf), 0u);  // needs 3 bytes
   EXPECT_EQ(buf[0], 0x11);

@@ -12,26 +12,26 @@ namespace {
 
 using test::to_hex;
 
-TEST(Writer, CountsOneToThreeGoInTheTypeByte) {
+TEST(ProtocolWriter, CountsOneToThreeGoInTheTypeByte) {
   FrameWriter w;
   const std::vector<Value> three(3, Value::int16(1));
   ASSERT_TRUE(w.add_values(BlockKind::kWrite, 0x20, three));
   EXPECT_EQ(to_hex(w.data()), "0720010001000100");
 }
 
-TEST(Writer, CountsAboveThreeUseAVaruint) {
+TEST(ProtocolWriter, CountsAboveThreeUseAVaruint) {
   FrameWriter w;
   ASSERT_TRUE(w.add_read(ValueType::kInt16, 0x000, 4));
   EXPECT_EQ(to_hex(w.data()), "140400");
 }
 
-TEST(Writer, FloatValuesAreLittleEndianIeee) {
+TEST(ProtocolWriter, FloatValuesAreLittleEndianIeee) {
   FrameWriter w;
   ASSERT_TRUE(w.add_value(BlockKind::kReply, 0x001, Value::float32(1.0f)));
   EXPECT_EQ(to_hex(w.data()), "2d010000803f");  // 1.0f = 0x3f800000
 }
 
-TEST(Writer, RefusesASubframeThatWouldExceedSixtyFourBytesAndKeepsTheFrame) {
+TEST(ProtocolWriter, RefusesASubframeThatWouldExceedSixtyFourBytesAndKeepsTheFrame) {
   FrameWriter w;
   const std::vector<Value> floats(15, Value::float32(0.5f));  // 1 + 1 + 1 + 60 = 63 bytes
   ASSERT_TRUE(w.add_values(BlockKind::kWrite, 0x20, floats));
@@ -46,7 +46,7 @@ TEST(Writer, RefusesASubframeThatWouldExceedSixtyFourBytesAndKeepsTheFrame) {
   EXPECT_TRUE(std::equal(before.begin(), before.end(), w.data().begin()));
 }
 
-TEST(Writer, RefusesMixedTypesAndEmptyBlocks) {
+TEST(ProtocolWriter, RefusesMixedTypesAndEmptyBlocks) {
   FrameWriter w;
   const std::vector<Value> mixed = {Value::int8(1), Value::int16(2)};
   EXPECT_FALSE(w.add_values(BlockKind::kWrite, 0, mixed));
@@ -55,7 +55,7 @@ TEST(Writer, RefusesMixedTypesAndEmptyBlocks) {
   EXPECT_TRUE(w.empty());
 }
 
-TEST(Writer, FinishPadsWithNopToAValidLength) {
+TEST(ProtocolWriter, FinishPadsWithNopToAValidLength) {
   FrameWriter w;
   const std::vector<Value> v(3, Value::int16(0));
   ASSERT_TRUE(w.add_values(BlockKind::kWrite, 0x20, v));           // 8 bytes
@@ -65,7 +65,7 @@ TEST(Writer, FinishPadsWithNopToAValidLength) {
   EXPECT_EQ(out[11], 0x50);
 }
 
-TEST(Writer, OutputParsesBackToTheSameOperations) {
+TEST(ProtocolWriter, OutputParsesBackToTheSameOperations) {
   FrameWriter w;
   const std::vector<Value> v = {Value::int32(-5), Value::int32(70000)};
   ASSERT_TRUE(w.add_values(BlockKind::kReply, 0x130, v));
@@ -82,7 +82,7 @@ TEST(Writer, OutputParsesBackToTheSameOperations) {
   EXPECT_EQ(f.operations()[1].kind, OpKind::kReadError);
 }
 
-TEST(Writer, StreamRoomIsExactlyWhatFits) {
+TEST(ProtocolWriter, StreamRoomIsExactlyWhatFits) {
   FrameWriter w;
   const std::size_t room = w.stream_room(1);
   EXPECT_EQ(room, 61u);  // 64 - type - channel - length

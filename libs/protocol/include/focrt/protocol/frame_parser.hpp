@@ -110,14 +110,18 @@ class ParsedFrameN {
   [[nodiscard]] constexpr std::span<const Operation> operations() const { return {ops_.data(), count_}; }
   [[nodiscard]] constexpr std::span<const std::uint8_t> bytes() const { return {bytes_.data(), size_}; }
 
-  // Value `index` (< op.count) of a write or reply operation.
+  // Value `index` (< op.count) of a write or reply operation of this frame.
+  // Returns a default Value for an operation that carries no values or an index past its count.
   [[nodiscard]] constexpr Value value(const Operation& op, std::uint32_t index) const {
+    if ((op.kind != OpKind::kWrite && op.kind != OpKind::kReply) || index >= op.count) return {};
     const std::size_t at = op.data_offset + static_cast<std::size_t>(index) * value_size(op.type);
+    if (at + value_size(op.type) > size_) return {};  // an operation of some other frame
     return load_value(op.type, std::span<const std::uint8_t>(bytes_).subspan(at, value_size(op.type)));
   }
 
   [[nodiscard]] constexpr std::span<const std::uint8_t> stream_bytes(const Operation& op) const {
     if (op.kind != OpKind::kStreamClientToServer && op.kind != OpKind::kStreamServerToClient) return {};
+    if (static_cast<std::size_t>(op.data_offset) + op.count > size_) return {};
     return std::span<const std::uint8_t>(bytes_).subspan(op.data_offset, op.count);
   }
 
