@@ -74,6 +74,36 @@ TEST(ProtocolServer, IgnoresFramesForOtherIds) {
   EXPECT_EQ(h.calls(), 0);
 }
 
+TEST(ProtocolServer, ServesBroadcastFramesAndRepliesFromItsOwnId) {
+  RecordingHandler h;
+  h.telemetry = {{reg::kMode, 0.0}};
+  Server s(h, 5);
+  const ServeResult r = s.serve(0x827f, from_hex("1100"));  // from 2 to broadcast, reply requested
+  ASSERT_TRUE(r.send_reply);
+  EXPECT_EQ(r.reply_id, 0x0502u);
+  EXPECT_EQ(to_hex(r.reply.first(3)), "210000");
+}
+
+TEST(ProtocolServer, ReplyAndErrorSubframesFromAnotherServerAreNotApplied) {
+  RecordingHandler h;
+  Server s(h, 1);
+  const ServeResult r = s.serve(0x8001, from_hex("2101053001023108025050"));
+  ASSERT_TRUE(r.parse.ok());
+  EXPECT_TRUE(h.writes.empty());
+  EXPECT_TRUE(h.reads.empty());
+  EXPECT_FALSE(r.send_reply);
+}
+
+TEST(ProtocolServer, BeginAndEndBracketEveryValidFrameOnce) {
+  RecordingHandler h;
+  h.telemetry = {{reg::kMode, 0.0}};
+  Server s(h, 1);
+  (void)s.serve(0x8001, from_hex("1100"));
+  (void)s.serve(0x8001, from_hex("010000"));
+  EXPECT_EQ(h.begin_calls, 2);
+  EXPECT_EQ(h.end_calls, 2);
+}
+
 TEST(ProtocolServer, WriteToReadOnlyRegisterGivesAWriteErrorAndNeverReachesTheHandler) {
   RecordingHandler h;
   Server s(h, 1);
