@@ -47,6 +47,8 @@ struct SimBusOpen {
   std::string error;            // why, when bus is null
 };
 
+// One endpoint is one node: use it from one thread at a time (open one endpoint per thread); any number of
+// endpoints in any number of processes may share the bus.
 class SimBus final : public Bus {
  public:
   // Creates the segment (fails if it exists) and returns its first endpoint; that endpoint owns the name and
