@@ -5,6 +5,8 @@
 // passed is the one sampled with the currents.
 #pragma once
 
+#include <cmath>
+
 #include "focrt/foc/current_loop.hpp"
 #include "focrt/foc/fast_trig.hpp"
 #include "focrt/foc/svpwm.hpp"

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "focrt/foc/constants.hpp"
 #include "focrt/foc/transforms.hpp"
