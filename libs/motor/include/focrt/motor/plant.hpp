@@ -52,17 +52,17 @@ class MotorPlant {
   const InverterOutputs<T>& step_pwm_period(const Abc<T>& duties, GateState gates, T vbus_V, T load_torque_Nm,
                                             int substeps,
                                             typename Inverter<T>::LegMask leg_enabled = {true, true, true}) {
-    vbus_V_ = bus_override_V_ ? *bus_override_V_ : vbus_V;
+    vbus_V_ = bus_override_active_ ? bus_override_V_ : vbus_V;
     gates_ = gates;
     last_ =
         inverter_.step(motor_, duties, gates, vbus_V_, load_torque_Nm, pwm_period_s(), substeps, leg_enabled);
-    if (short_ && gates == GateState::kEnabled) {
+    if (short_active_ && gates == GateState::kEnabled) {
       // Stiff legs: the short carries (v_x0 - v_y0) / R between the two legs and does not change the
       // motor's terminal voltages; the supply delivers the extra power it dissipates.
-      const T i_sc = (frames::at(last_.pole_V, short_->x) - frames::at(last_.pole_V, short_->y)) /
-                     short_->resistance_ohm;
+      const T i_sc =
+          (frames::at(last_.pole_V, short_.x) - frames::at(last_.pole_V, short_.y)) / short_.resistance_ohm;
       if (vbus_V_ != T(0)) {
-        last_.bus_current_A += i_sc * i_sc * short_->resistance_ohm / vbus_V_;
+        last_.bus_current_A += i_sc * i_sc * short_.resistance_ohm / vbus_V_;
       }
     }
     ++period_count_;
@@ -76,11 +76,11 @@ class MotorPlant {
   // Leg currents as the shunts see them now: motor phase currents plus any short-circuit current.
   Abc<T> leg_current_A() const {
     Abc<T> i = motor_.current_abc();
-    if (short_ && gates_ == GateState::kEnabled) {
-      const T i_sc = (frames::at(last_.pole_V, short_->x) - frames::at(last_.pole_V, short_->y)) /
-                     short_->resistance_ohm;
-      frames::at(i, short_->x) += i_sc;
-      frames::at(i, short_->y) -= i_sc;
+    if (short_active_ && gates_ == GateState::kEnabled) {
+      const T i_sc =
+          (frames::at(last_.pole_V, short_.x) - frames::at(last_.pole_V, short_.y)) / short_.resistance_ohm;
+      frames::at(i, short_.x) += i_sc;
+      frames::at(i, short_.y) -= i_sc;
     }
     return i;
   }
@@ -99,13 +99,17 @@ class MotorPlant {
 
   // Fault injection.
   void override_bus_voltage(std::optional<T> vbus_V) {
-    bus_override_V_ = vbus_V;
-    if (vbus_V) vbus_V_ = *vbus_V;
+    bus_override_active_ = vbus_V.has_value();
+    bus_override_V_ = vbus_V.value_or(T(0));
+    if (bus_override_active_) vbus_V_ = bus_override_V_;
   }
   // Short between the outputs of legs x and y (0 = a .. 2 = c) through resistance_ohm; std::nullopt clears.
   // Modelled with the gates enabled only (stiff legs); with gates off or braking it has no effect here.
-  void inject_phase_short(int x, int y, T resistance_ohm) { short_ = Short{x, y, resistance_ohm}; }
-  void clear_phase_short() { short_.reset(); }
+  void inject_phase_short(int x, int y, T resistance_ohm) {
+    short_ = Short{x, y, resistance_ohm};
+    short_active_ = true;
+  }
+  void clear_phase_short() { short_active_ = false; }
   // Measured current = scale * true + offset, per phase, before the ADC (a failing shunt or amplifier).
   void set_current_measurement_fault(const Abc<T>& scale, const Abc<T>& offset_A) {
     current_scale_ = scale;
@@ -131,9 +135,9 @@ class MotorPlant {
 
  private:
   struct Short {
-    int x;
-    int y;
-    T resistance_ohm;
+    int x{0};
+    int y{1};
+    T resistance_ohm{T(1)};
   };
 
   PlantConfig<T> cfg_;
@@ -146,8 +150,11 @@ class MotorPlant {
   InverterOutputs<T> last_{};
   GateState gates_{GateState::kDisabled};
   T vbus_V_{};
-  std::optional<T> bus_override_V_{};
-  std::optional<Short> short_{};
+  // Plain flags rather than std::optional members: arm-none-eabi-gcc 12 warns maybe-uninitialized on them.
+  bool bus_override_active_{false};
+  T bus_override_V_{};
+  bool short_active_{false};
+  Short short_{};
   Abc<T> current_scale_{T(1), T(1), T(1)};
   Abc<T> current_offset_A_{};
   std::uint64_t period_count_{0};

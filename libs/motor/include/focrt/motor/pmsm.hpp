@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <optional>
 
 #include "focrt/motor/frames.hpp"
 #include "focrt/motor/params.hpp"
@@ -54,11 +53,12 @@ class Pmsm {
 
   // Infinite-inertia mode: the rotor turns at exactly this speed whatever the torque (a dynamometer).
   void lock_speed(T omega_mech_rad_s) {
+    locked_ = true;
     locked_omega_ = omega_mech_rad_s;
     s_.omega_mech_rad_s = omega_mech_rad_s;
   }
-  void unlock_speed() { locked_omega_.reset(); }
-  bool speed_locked() const { return locked_omega_.has_value(); }
+  void unlock_speed() { locked_ = false; }
+  bool speed_locked() const { return locked_; }
 
   T winding_temp_C() const { return winding_temp_C_; }
   void set_winding_temp_C(T t) {
@@ -89,9 +89,9 @@ class Pmsm {
   void substep(VoltageFn&& voltage, T load_torque_Nm, T h) {
     const T p_cu0 = copper_loss_W();
     int dir = 0;  // friction direction: +1/-1 sliding, 0 stuck
-    const bool locked = locked_omega_.has_value();
+    const bool locked = locked_;
     if (locked) {
-      s_.omega_mech_rad_s = *locked_omega_;
+      s_.omega_mech_rad_s = locked_omega_;
     } else if (s_.omega_mech_rad_s > T(0)) {
       dir = 1;
     } else if (s_.omega_mech_rad_s < T(0)) {
@@ -217,7 +217,8 @@ class Pmsm {
 
   MotorParams<T> p_;
   PmsmState<T> s_{};
-  std::optional<T> locked_omega_{};
+  bool locked_{false};
+  T locked_omega_{};
   T ambient_C_;
   T winding_temp_C_;
   T resistance_ohm_{};
