@@ -56,6 +56,9 @@ int main() {
   sh_write(" instructions_per_isr_step ");
   sh_write_uint(static_cast<unsigned long>(net_x1000 * kInstructionsPerTickIcount0 / 1000u));
   sh_write("\n");
+  sh_write("servo_ram_bytes ");
+  sh_write_uint(sizeof(focrt::fw::sil::SilController<float>::ServoType));
+  sh_write("\n");
   sh_write(result.failures == 0 ? "fw_selftest PASS\n" : "fw_selftest FAIL\n");
   return result.failures;
 }

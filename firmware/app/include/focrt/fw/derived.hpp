@@ -13,15 +13,15 @@
 #include "focrt/foc/current_loop.hpp"
 #include "focrt/foc/field_weakening.hpp"
 #include "focrt/foc/motor_constants.hpp"
+#include "focrt/foc/pi_design.hpp"
 #include "focrt/fw/config.hpp"
 #include "focrt/fw/modes.hpp"
 
 namespace focrt::fw {
 
-// Sample-to-effect delay of the current loop: the duties computed from a sample at the start of period k
-// act during period k+1, centred 1.5 periods after the sample.
-template <typename T>
-inline constexpr T kLoopDelayPeriods = T(1.5);
+// Whole PWM periods between sampling the currents and the voltage they produced taking effect: the duties
+// computed from the sample at the start of period k are latched at the next update event (period k+1).
+inline constexpr int kLoopDelayPeriods = 1;
 
 template <typename T>
 struct DerivedParams {
@@ -76,14 +76,13 @@ template <typename T>
   d.kt_Nm_A = foc::torque_constant_Nm_A(d.pole_pairs, d.flux_linkage_Wb);
   d.inv_kt_A_Nm = T(1) / d.kt_Nm_A;
   d.rev_s_to_rad_s_e = T(2) * foc::kPi<T> * d.pole_pairs_f;
-  // The loop has the sampling + PWM delay of kLoopDelayPeriods in it: L(s) = (ωc/s)·e^(−s·Td). Its
-  // closed-loop |T|² = a²/(1 − 2a·sin φ + a²), a = ωc/ω, φ = ω·Td; |T| = 1/√2 at ω = 2π·bw gives
-  // a = √(1 + sin²φ) − sin φ. Designing the pole-cancelling PI for crossover a·bw (instead of bw) makes
-  // the −3 dB bandwidth the configured one (without it, 1 kHz at 40 kHz would measure ≈ 1.36 kHz).
-  const T phi = T(2) * foc::kPi<T> * c.current_bw_Hz * kLoopDelayPeriods<T> * d.ts_s;
-  const T sphi = std::sin(phi);
-  const T a = std::sqrt(T(1) + sphi * sphi) - sphi;
-  d.current_crossover_Hz = a * c.current_bw_Hz;
+  // Gains for the SAMPLED loop as the ISR runs it (zero-order hold, one period between sampling and the
+  // voltage taking effect): the -3 dB bandwidth is then the configured one. The continuous-time formula
+  // kp = 2π·bw·L would measure ≈ 1.3·bw at 1 kHz / 40 kHz (docs/seed-discrepancies.md).
+  const auto g = foc::current_pi_gains_for_sampled_bandwidth(c.motor_inductance_H, c.motor_resistance_ohm,
+                                                             c.current_bw_Hz, d.ts_s, kLoopDelayPeriods);
+  if (!g) return std::nullopt;
+  d.current_crossover_Hz = foc::current_loop_bandwidth_Hz(g->kp, c.motor_inductance_H);
   auto cl = foc::current_loop_config_from_bandwidth(c.motor_resistance_ohm, c.motor_inductance_H,
                                                     c.motor_inductance_H, d.flux_linkage_Wb, d.ts_s,
                                                     d.current_crossover_Hz);
