@@ -42,18 +42,32 @@ have_modules=1
 for m in "${modules[@]}"; do [[ -f $moddir/$m.ko ]] || have_modules=0; done
 if [[ ! -s $kernel ]] || ((!have_modules)); then
   # The generic flavour: the cloud flavour is built without CAN.
-  pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}')
-  if [[ -z $pkg ]]; then
-    pkg=$(apt-cache search --names-only '^linux-image-[0-9.]+-[0-9]+-amd64-unsigned$' 2>/dev/null |
-      awk '{print $1}' | sort -V | tail -1)
-    pkg=${pkg%-unsigned}
+  find_kernel_package() {
+    local p
+    p=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}')
+    if [[ -z $p ]]; then
+      p=$(apt-cache search --names-only '^linux-image-[0-9.]+-[0-9]+-amd64-unsigned$' 2>/dev/null |
+        awk '{print $1}' | sort -V | tail -1)
+      p=${p%-unsigned}
+    fi
+    [[ -n $p ]] && echo "$p-unsigned"
+  }
+  fetch_kernel_package() {
+    local p
+    p=$(find_kernel_package) || return 1
+    log "fetching $p"
+    rm -rf "$cache/deb" "$cache/root" && mkdir -p "$cache/deb"
+    (cd "$cache/deb" && apt-get download -q "$p" 2>&1 | grep -v '^W: Download is performed unsandboxed' >&2)
+    ls "$cache"/deb/*.deb >/dev/null 2>&1
+  }
+  if ! fetch_kernel_package; then
+    # Package lists missing or stale (the archive replaced that kernel): refresh them once, as root.
+    if [[ $(id -u) -eq 0 ]]; then
+      log "refreshing the package lists (apt-get update)"
+      apt-get update -qq >/dev/null 2>&1 || true
+    fi
+    fetch_kernel_package || { log "cannot download a Debian linux-image-*-amd64-unsigned package"; exit 1; }
   fi
-  [[ -n $pkg ]] || { log "no Debian kernel package known to apt: run apt-get update"; exit 1; }
-  pkg="$pkg-unsigned"
-  log "fetching $pkg"
-  rm -rf "$cache/deb" "$cache/root" && mkdir -p "$cache/deb"
-  (cd "$cache/deb" && apt-get download -q "$pkg" 2>&1 | grep -v '^W: Download is performed unsandboxed' >&2) ||
-    { log "apt-get download $pkg failed"; exit 1; }
   dpkg-deb -x "$cache"/deb/*.deb "$cache/root"
   vmlinuz=$(ls "$cache"/root/boot/vmlinuz-* | head -1)
   # The bzImage carries the kernel as an XZ stream; the uncompressed ELF boots twice as fast (PVH entry).
