@@ -46,3 +46,47 @@ TYPED_TEST(FocStepTest, DutiesApplyLoopVoltageAtDelayCompensatedAngle) {
 
 }  // namespace
 }  // namespace focrt::foc
+
+namespace focrt::foc {
+namespace {
+
+// The current loop's voltage limit (Vbus/sqrt(3)) lies inside the hexagon, so whatever the loop asks for,
+// SVPWM never has to clamp and the duties stay in [0, 1].
+TYPED_TEST(FocStepTest, LoopLimitKeepsSvpwmUnsaturatedForAnyInput) {
+  using T = TypeParam;
+  CurrentLoop<T> loop = make_loop<T>();
+  std::mt19937 rng(51);
+  std::uniform_real_distribution<double> cur(-100.0, 100.0), ang(-10.0, 10.0), w(-8000.0, 8000.0);
+  for (int i = 0; i < 5000; ++i) {
+    const auto out = isr_foc_step(loop, FocStepInput<T>{T(cur(rng)), T(cur(rng)), T(ang(rng)), T(w(rng)),
+                                                        T(kVbus), Dq<T>{T(cur(rng)), T(cur(rng))}});
+    EXPECT_FALSE(out.pwm.saturated);
+    for (const T d : {out.pwm.duty.a, out.pwm.duty.b, out.pwm.duty.c}) {
+      EXPECT_GE(d, T(0));
+      EXPECT_LE(d, T(1));
+    }
+  }
+}
+
+TYPED_TEST(FocStepTest, FastAndLibmTrigGiveTheSameDutiesWithinTrigError) {
+  using T = TypeParam;
+  CurrentLoop<T> fast_loop = make_loop<T>();
+  CurrentLoop<T> std_loop = make_loop<T>();
+  FocStepConfig<T> fast_cfg, std_cfg;
+  fast_cfg.trig = TrigMode::kFast;
+  std_cfg.trig = TrigMode::kStd;
+  for (int k = 0; k < 1000; ++k) {
+    const double theta = 0.0063 * k;
+    const auto s = test::balanced<T>(4.0, theta + 1.7);
+    const FocStepInput<T> in{s.a, s.b, T(theta), T(1000), T(kVbus), Dq<T>{T(0), T(5)}};
+    const auto a = isr_foc_step(fast_loop, in, fast_cfg);
+    const auto b = isr_foc_step(std_loop, in, std_cfg);
+    // 1e-6 trig error on ~10 A and ~10 V signals, amplified by kp and the integrator over the run.
+    EXPECT_NEAR(a.pwm.duty.a, b.pwm.duty.a, 1e-4);
+    EXPECT_NEAR(a.pwm.duty.b, b.pwm.duty.b, 1e-4);
+    EXPECT_NEAR(a.pwm.duty.c, b.pwm.duty.c, 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace focrt::foc
