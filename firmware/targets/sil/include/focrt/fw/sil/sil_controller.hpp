@@ -17,7 +17,7 @@ namespace focrt::fw::sil {
 template <typename T>
 struct SilOptions {
   T vbus_V = T(24);
-  int substeps = 2;  // RK4 steps per PWM period
+  int substeps = 1;  // RK4 steps per PWM period
   T main_loop_rate_Hz = T(1000);
 };
 
