@@ -157,15 +157,20 @@ TEST(Pmsm, BackEmfOpposesCurrentAtStandstillVoltage) {
   EXPECT_NEAR(m.state().iq_A, -w * p.flux_linkage_Wb * r / den, 1e-6);
 }
 
-TEST(Pmsm, EnergyBalanceHoldsWithinHalfPercent) {
-  auto p = fm::x4114_class<double>();
-  p.coulomb_Nm = 0.01;
-  p.viscous_Nms_rad = 2e-5;
+struct EnergyAccount {
+  double in_J;
+  double out_J;  // copper + friction + load + change of magnetic and kinetic energy
+  double final_speed_mech_rad_s;
+};
+
+// Drives the rotor with a voltage vector at a fixed angle ahead of d (held per PWM period, as an inverter
+// would), accounting every energy flow with the test's own formulas.
+static EnergyAccount run_energy_account(const fm::MotorParams<double>& p, double volts, double angle_rad,
+                                        double load) {
   fm::Pmsm<double> m(p);
   const double ts = 25e-6;
   const int n = 8;
   const double h = ts / n;
-  const double load = 0.02;
   double e_in = 0.0, e_cu = 0.0, e_fric = 0.0, e_load = 0.0;
   auto mag = [&](const fm::PmsmState<double>& s) {
     return 0.75 * (p.ld_H * s.id_A * s.id_A + p.lq_H * s.iq_A * s.iq_A);
@@ -188,8 +193,8 @@ TEST(Pmsm, EnergyBalanceHoldsWithinHalfPercent) {
   const auto s_begin = m.state();
   for (int k = 0; k < 8000; ++k) {  // 0.2 s: spins up to a few hundred rad/s
     const auto s0 = m.state();
-    const double th = p.pole_pairs * s0.theta_mech_rad + kPi / 2 + 0.3;
-    const fm::AlphaBeta<double> v{3.0 * std::cos(th), 3.0 * std::sin(th)};
+    const double th = p.pole_pairs * s0.theta_mech_rad + angle_rad;
+    const fm::AlphaBeta<double> v{volts * std::cos(th), volts * std::sin(th)};
     for (int j = 0; j < n; ++j) {
       const auto a = m.state();
       const double r = m.resistance_ohm();
@@ -205,11 +210,26 @@ TEST(Pmsm, EnergyBalanceHoldsWithinHalfPercent) {
     }
   }
   const auto s_end = m.state();
-  ASSERT_GT(s_end.omega_mech_rad_s, 100.0);
   const double stored = mag(s_end) - mag(s_begin) + kin(s_end) - kin(s_begin);
-  const double out = e_cu + e_fric + e_load + stored;
-  EXPECT_NEAR(out, e_in, 0.005 * e_in);
-  EXPECT_NEAR(out, e_in, 0.0005 * e_in);  // in fact far better than the required 0.5 %
+  return {e_in, e_cu + e_fric + e_load + stored, s_end.omega_mech_rad_s};
+}
+
+TEST(Pmsm, EnergyBalanceHoldsWithinHalfPercent) {
+  auto p = fm::x4114_class<double>();
+  p.coulomb_Nm = 0.01;
+  p.viscous_Nms_rad = 2e-5;
+  const auto e = run_energy_account(p, 3.0, kPi / 2 + 0.3, 0.02);
+  ASSERT_GT(e.final_speed_mech_rad_s, 100.0);
+  EXPECT_NEAR(e.out_J, e.in_J, 0.005 * e.in_J);
+  EXPECT_NEAR(e.out_J, e.in_J, 0.0005 * e.in_J);  // in fact far better than the required 0.5 %
+}
+
+TEST(Pmsm, EnergyBalanceHoldsForTheSalientMotorWithReluctanceTorque) {
+  // Voltage 40 degrees past q drives negative i_d, so (Ld - Lq) id iq carries a real share of the torque.
+  auto p = fm::ipm_servo_class<double>();
+  const auto e = run_energy_account(p, 12.0, kPi / 2 + 0.7, 0.05);
+  ASSERT_GT(e.final_speed_mech_rad_s, 20.0);
+  EXPECT_NEAR(e.out_J, e.in_J, 0.0005 * e.in_J);
 }
 
 TEST(Pmsm, CoulombViscousSpinDownFollowsAnalyticAndStopsWithoutChatter) {
