@@ -279,7 +279,7 @@ Status SimBus::send_error(const ErrorFrame& error) {
 }
 
 void SimBus::abandon_claim_for_test() {
-  header_->claim_seq.fetch_add(1, std::memory_order_acq_rel);
+  (void)claim_for_test();
 }
 
 Status SimBus::publish(std::uint32_t kind, const Frame& frame, const ErrorFrame* error) {
@@ -301,6 +301,21 @@ Status SimBus::publish(std::uint32_t kind, const Frame& frame, const ErrorFrame*
   }
 
   const std::uint64_t seq = h.claim_seq.fetch_add(1, std::memory_order_acq_rel);
+  return write_slot(seq, kind, frame, error, now, arrival);
+}
+
+std::uint64_t SimBus::claim_for_test() {
+  return header_->claim_seq.fetch_add(1, std::memory_order_acq_rel);
+}
+
+Status SimBus::publish_claimed_for_test(std::uint64_t seq, const Frame& frame) {
+  const std::int64_t now = mono_ns();
+  return write_slot(seq, detail::kKindData, frame, nullptr, now, now);
+}
+
+Status SimBus::write_slot(std::uint64_t seq, std::uint32_t kind, const Frame& frame, const ErrorFrame* error,
+                          std::int64_t now, std::int64_t arrival) {
+  SegmentHeader& h = *header_;
   const std::uint64_t n = h.slot_count;
   Slot& slot = slots_[seq & (n - 1)];
   const std::uint64_t expected = seq < n ? 0 : committed(seq - n);
@@ -308,6 +323,7 @@ Status SimBus::publish(std::uint32_t kind, const Frame& frame, const ErrorFrame*
   // Take the slot once its previous occupant (seq - n) committed. A previous occupant that never started
   // or whose process died is given up after the stale bound; a live writer gets ten times as long.
   std::int64_t waited_since = 0;
+  int spins = 0;
   for (;;) {
     std::uint64_t cur = slot.stamp.load(std::memory_order_acquire);
     if (cur == expected) {
@@ -332,7 +348,13 @@ Status SimBus::publish(std::uint32_t kind, const Frame& frame, const ErrorFrame*
       }
       continue;
     }
-    sched_yield();
+    // Yield first; then sleep, so a higher-priority producer cannot starve the one it waits for.
+    if (++spins < 100) {
+      sched_yield();
+    } else {
+      const timespec pause{0, 20'000};
+      nanosleep(&pause, nullptr);
+    }
   }
   std::atomic_thread_fence(std::memory_order_release);
   slot.writing_since_ns.store(now, std::memory_order_relaxed);
@@ -414,13 +436,17 @@ Status SimBus::receive(Received& out, std::chrono::nanoseconds timeout) {
         stale_seq_ = cursor_;
         stale_since_ns_ = t;
       }
-      if (t - stale_since_ns_ > h.stale_commit_ns) {
+      // A writer that has started and whose process is alive is only slow: give it ten bounds.
+      const bool live_writer =
+          s1 == writing(cursor_) && process_alive(slot.writer_pid.load(std::memory_order_relaxed));
+      const std::int64_t bound = live_writer ? 10 * h.stale_commit_ns : h.stale_commit_ns;
+      if (t - stale_since_ns_ > bound) {
         ++counters_.rx_stale_skipped;
         ++cursor_;
         continue;
       }
       if (t >= deadline) return Status::kTimeout;
-      wait_for_publish(seen, deadline, stale_since_ns_ + h.stale_commit_ns - t + 1);
+      wait_for_publish(seen, deadline, stale_since_ns_ + bound - t + 1);
       continue;
     }
     if (s1 > writing(cursor_)) {  // a later lap of the ring took the slot

@@ -137,6 +137,9 @@ TEST(SimBus, BlockedReceiveWakesWhenAFrameIsPublished) {
 TEST(SimBus, ManyProducersDeliverEveryFrameOnceInPerProducerOrder) {
   SimBusConfig config;
   config.slot_count = 1 << 16;  // larger than all frames: no overflow allowed
+  // On a loaded machine a producer can be preempted between claim and commit for tens of ms; this test is
+  // about delivery, so the crashed-producer bound must not fire.
+  config.stale_commit_ns = 5'000'000'000;
   const std::string name = unique_name("stress");
   auto creator = SimBus::create(name, config);
   ASSERT_NE(creator.bus, nullptr) << creator.error;
@@ -169,6 +172,7 @@ TEST(SimBus, ManyProducersDeliverEveryFrameOnceInPerProducerOrder) {
   for (auto& t : threads) t.join();
   for (int i = 0; i < kReceivers; ++i) {
     EXPECT_EQ(rx[i]->counters().rx_overflow, 0U);
+    EXPECT_EQ(rx[i]->counters().rx_stale_skipped, 0U);
     for (int p = 0; p < kProducers; ++p) {
       const auto& seq = got[i * kProducers + p];
       ASSERT_EQ(seq.size(), kPerProducer) << "receiver " << i << " producer " << p;
@@ -204,6 +208,25 @@ TEST(SimBus, WriterReclaimsASlotAbandonedByACrashedProducer) {
   // seq 1..3 fill the ring; seq 4 lands on slot 0 whose previous owner (seq 0) never committed.
   for (std::uint32_t i = 1; i <= 4; ++i) ASSERT_EQ(tx->send(numbered(0x1, i)), Status::kOk);
   EXPECT_EQ(tx->stats().reclaimed_slots, 1U);
+}
+
+TEST(SimBus, StalledProducerWhoseSlotWasReclaimedGetsLostSlotAndEveryFrameIsAccountedFor) {
+  SimBusConfig config;
+  config.slot_count = 4;
+  config.stale_commit_ns = 5'000'000;
+  auto [tx, rx] = make_pair(config);
+  const std::uint64_t stalled = tx->claim_for_test();  // seq 0: claimed, then the producer stalls
+  for (std::uint32_t i = 1; i <= 4; ++i)
+    ASSERT_EQ(tx->send(numbered(0x1, i)), Status::kOk);  // seq 4 reclaims
+  EXPECT_EQ(tx->stats().reclaimed_slots, 1U);
+  EXPECT_EQ(tx->publish_claimed_for_test(stalled, numbered(0x1, 0)), Status::kLostSlot);
+  EXPECT_EQ(tx->counters().tx_dropped, 1U);
+  std::vector<std::uint32_t> got;
+  Received r;
+  while (rx->receive(r, 0ms) == Status::kOk) got.push_back(number_of(r.frame));
+  EXPECT_EQ(got, (std::vector<std::uint32_t>{1, 2, 3, 4}));
+  const BusCounters c = rx->counters();
+  EXPECT_EQ(c.rx_overflow + c.rx_stale_skipped, 1U);  // seq 0 is accounted for, not silently missing
 }
 
 TEST(SimBus, FdFrameOnClassicBusIsRefused) {

@@ -81,10 +81,15 @@ class SimBus final : public Bus {
   // Test hook for the crashed-producer path: claims the next sequence number and never commits it, exactly
   // what a producer killed between claim and commit leaves behind.
   void abandon_claim_for_test();
+  // Test hooks for a stalled (not dead) producer: claim a sequence number now, publish it later.
+  [[nodiscard]] std::uint64_t claim_for_test();
+  [[nodiscard]] Status publish_claimed_for_test(std::uint64_t seq, const Frame& frame);
 
  private:
   SimBus(void* base, std::size_t size, bool owner, std::string segment);
   [[nodiscard]] Status publish(std::uint32_t kind, const Frame& frame, const ErrorFrame* error);
+  [[nodiscard]] Status write_slot(std::uint64_t seq, std::uint32_t kind, const Frame& frame,
+                                  const ErrorFrame* error, std::int64_t now, std::int64_t arrival);
   void wait_for_publish(std::uint32_t seen_word, std::int64_t deadline_ns, std::int64_t cap_ns);
 
   detail::SegmentHeader* header_ = nullptr;
