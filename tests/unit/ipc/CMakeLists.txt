@@ -1,0 +1,2 @@
+focrt_add_gtest(NAME test_ipc_config LABEL unit SOURCES roudi_config_test.cpp LIBS focrt::ipc)
+target_compile_definitions(test_ipc_config PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
