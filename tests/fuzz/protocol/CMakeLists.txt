@@ -4,4 +4,4 @@ if(NOT FOCRT_FUZZ)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)
 focrt_add_fuzz(NAME fuzz_protocol SOURCES fuzz_protocol.cpp LIBS focrt::protocol
-               CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus RUNS 1000000 MAX_TIME 240)
+               CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus RUNS 1000000 MAX_TIME 300)

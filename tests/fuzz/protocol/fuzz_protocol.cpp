@@ -1,6 +1,6 @@
-// libFuzzer target: each input is one CAN-FD payload. It is parsed, served (with and without the reply
-// bit, in float as on the MCU and in double as on the host) through a CheckingHandler, and parsed as a
-// servo reply. Invariants: a frame the parser rejects reaches the handler not at all; every reply is a
+// libFuzzer target: each input is one CAN-FD payload. It is parsed, served through a CheckingHandler (with
+// or without the reply bit, in float as on the MCU or in double as on the host) and parsed as a servo
+// reply. Invariants: a frame the parser rejects reaches the handler not at all; every reply is a
 // valid frame of a CAN-FD length <= 64 bytes and exists only when the reply bit was set.
 #include <cstddef>
 #include <cstdint>
@@ -56,9 +56,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else {
     require(frame.operations().empty());
   }
-  serve_once<float>(payload, true, ok);
-  serve_once<float>(payload, false, ok);
-  serve_once<double>(payload, true, ok);
+  // One serve per input keeps the rate up; the byte sum picks the reply bit and the scalar, so mutation
+  // explores all four combinations.
+  unsigned sum = 0;
+  for (const std::uint8_t b : payload) sum += b;
+  const bool reply_bit = (sum & 1u) == 0;
+  if ((sum & 2u) == 0) {
+    serve_once<float>(payload, reply_bit, ok);
+  } else {
+    serve_once<double>(payload, reply_bit, ok);
+  }
 
   ServoState<double> state;
   require(parse_servo_reply(payload, state).ok() == ok);
