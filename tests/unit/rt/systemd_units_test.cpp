@@ -34,7 +34,9 @@ std::map<std::string, std::string> read_keys(const fs::path& unit) {
 TEST(SystemdUnits, EveryTableProcessWithAUnitMatchesTheTable) {
   int checked = 0;
   for (const ProcessRtSpec& p : kProcessTable) {
-    const fs::path unit = fs::path(FOCRT_SYSTEMD_UNIT_DIR) / (std::string(p.name) + ".service");
+    std::string file(p.name);
+    file += ".service";
+    const fs::path unit = fs::path(FOCRT_SYSTEMD_UNIT_DIR) / file;
     if (p.name == "iox-roudi") continue;
     ASSERT_TRUE(fs::exists(unit)) << unit;
     auto keys = read_keys(unit);
@@ -60,7 +62,9 @@ TEST(SystemdUnits, SystemdAnalyzeVerifyAcceptsEveryUnit) {
   }
   // verify also checks that ExecStart binaries exist: point the units at stand-in executables (the real
   // binaries are installed later), keeping every other line as shipped.
-  const fs::path dir = fs::temp_directory_path() / ("focrt-units-" + std::to_string(getpid()));
+  std::string dir_name = "focrt-units-";
+  dir_name += std::to_string(getpid());
+  const fs::path dir = fs::temp_directory_path() / dir_name;
   fs::remove_all(dir);
   fs::create_directories(dir / "bin");
   std::string units;
@@ -74,14 +78,23 @@ TEST(SystemdUnits, SystemdAnalyzeVerifyAcceptsEveryUnit) {
     if (std::regex_search(text, m, exec)) {
       const fs::path stand_in = dir / "bin" / m[1].str();
       fs::copy_file("/bin/true", stand_in, fs::copy_options::overwrite_existing);
-      text = std::regex_replace(text, exec, "ExecStart=" + (dir / "bin").string() + "/$1");
+      std::string replacement = "ExecStart=";
+      replacement += (dir / "bin").string();
+      replacement += "/$1";
+      text = std::regex_replace(text, exec, replacement);
     }
     std::ofstream(dir / entry.path().filename()) << text;
-    units += " " + (dir / entry.path().filename()).string();
+    units += ' ';
+    units += (dir / entry.path().filename()).string();
   }
   const std::string log = (dir / "verify.log").string();
-  const std::string cmd = "SYSTEMD_UNIT_PATH=" + dir.string() + ": systemd-analyze verify --man=no" + units +
-                          " >" + log + " 2>&1";
+  std::string cmd = "SYSTEMD_UNIT_PATH=";
+  cmd += dir.string();
+  cmd += ": systemd-analyze verify --man=no";
+  cmd += units;
+  cmd += " >";
+  cmd += log;
+  cmd += " 2>&1";
   const int rc = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream out;
