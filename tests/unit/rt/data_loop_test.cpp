@@ -48,13 +48,13 @@ static_assert(Waiter<ScriptedWaiter>);
 
 TEST(DataTriggeredLoop, SilenceLongerThanTheDeadlineCountsOneMissPerDeadline) {
   ScriptedWaiter waiter(1 * kMs);
-  DataTriggeredLoop loop(/*deadline_ns=*/10 * kMs, /*budget_ns=*/5 * kMs);
+  DataTriggeredLoop loop(/*deadline_ns=*/30 * kMs, /*budget_ns=*/20 * kMs);
   StopFlag stop;
   int timeouts = 0;
   loop.run(
       waiter,
       [&](const DataCycleInfo& c) {
-        if (c.cycle == 5) waiter.go_silent_for(35 * kMs);  // 3.5 deadlines without data
+        if (c.cycle == 5) waiter.go_silent_for(105 * kMs);  // 3.5 deadlines without data
         return c.cycle < 10;
       },
       [&](const DataCycleInfo& c) {
@@ -69,13 +69,13 @@ TEST(DataTriggeredLoop, SilenceLongerThanTheDeadlineCountsOneMissPerDeadline) {
 
 TEST(DataTriggeredLoop, WorkLongerThanTheBudgetIsAnOverrun) {
   ScriptedWaiter waiter(1 * kMs);
-  DataTriggeredLoop loop(50 * kMs, 3 * kMs);
+  DataTriggeredLoop loop(200 * kMs, 20 * kMs);
   StopFlag stop;
   loop.run(
       waiter,
       [&](const DataCycleInfo& c) {
         if (c.cycle == 2) {
-          const timespec ts = to_timespec(8 * kMs);
+          const timespec ts = to_timespec(40 * kMs);
           nanosleep(&ts, nullptr);
         }
         return c.cycle < 5;

@@ -49,11 +49,14 @@ TEST(PeriodicLoop, SleepingBodyIsCountedAsOverrunAndNoCatchUpBurstFollows) {
   wakes.reserve(64);
   std::vector<std::int64_t> releases;
   releases.reserve(64);
+  std::vector<std::int64_t> ends;
+  ends.reserve(64);
   loop.run(
       [&](const CycleInfo& c) {
         wakes.push_back(c.wake_ns);
         releases.push_back(c.release_ns);
         if (c.cycle == 3) sleep_ns(3 * kPeriod + kPeriod / 2);  // 3.5 periods of work
+        ends.push_back(now_ns());
         return c.cycle < 12;
       },
       stop);
@@ -69,7 +72,11 @@ TEST(PeriodicLoop, SleepingBodyIsCountedAsOverrunAndNoCatchUpBurstFollows) {
     EXPECT_EQ((releases[i] - releases[0]) % kPeriod, 0) << i;
   }
   EXPECT_GE(releases[4] - releases[3], 4 * kPeriod);
-  EXPECT_GE(wakes[5] - wakes[4], kPeriod / 2);
+  // No catch-up: every cycle is released after the previous one ended, and none wakes before its release.
+  for (std::size_t i = 1; i < releases.size(); ++i) {
+    EXPECT_GT(releases[i], ends[i - 1]) << i;
+    EXPECT_GE(wakes[i], releases[i]) << i;
+  }
 }
 
 TEST(PeriodicLoop, RunStopsWhenTheStopFlagIsRequested) {
