@@ -10,7 +10,7 @@ target_include_directories(focrt_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(focrt_rt PUBLIC cxx_std_20)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FOCRT_SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-target_link_libraries(focrt_rt PRIVATE PkgConfig::FOCRT_SYSTEMD)
+target_link_libraries(focrt_rt PUBLIC focrt::interfaces PRIVATE PkgConfig::FOCRT_SYSTEMD)
 
 # Counting allocator for tests and benchmarks only: it replaces the process's malloc family, so it must
 # never be linked into a shipped binary. STATIC so its thread-local counters are initial-exec TLS (a

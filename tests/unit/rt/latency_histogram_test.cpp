@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "focrt/rt/alloc_guard.hpp"
+#include "focrt/rt/loop_stats.hpp"
 
 namespace focrt::rt {
 namespace {
@@ -96,6 +98,33 @@ TEST(LatencyHistogram, RecordingAllocatesNothing) {
   volatile std::int64_t p = h.percentile_ns(0.999);
   (void)p;
   EXPECT_EQ(guard.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace focrt::rt
+
+
+namespace focrt::rt {
+namespace {
+
+TEST(LoopStats, CarriesTheHistogramAndItsPercentiles) {
+  LatencyHistogram wake, cycle;
+  for (std::int64_t i = 1; i <= 1000; ++i) {
+    wake.record(i * 1000);  // 1..1000 us
+    cycle.record(i * 100);
+  }
+  interfaces::LoopStats s;
+  fill_loop_stats(s, "focrt-a-very-long-process-name-that-does-not-fit", wake, cycle, true);
+  EXPECT_EQ(s.process[interfaces::kProcessNameCapacity - 1], '\0');
+  EXPECT_EQ(std::string(s.process.data()).size(), interfaces::kProcessNameCapacity - 1);
+  EXPECT_EQ(s.wake_latency.count, 1000u);
+  EXPECT_EQ(s.wake_latency.max_ns, 1'000'000);
+  EXPECT_EQ(s.wake_latency.p50_ns, wake.percentile_ns(0.5));
+  EXPECT_GE(s.wake_latency.p99_ns, 990'000);  // true nearest-rank p99 is 990 us
+  std::uint64_t total = 0;
+  for (auto b : s.cycle_time_buckets) total += b;
+  EXPECT_EQ(total, 1000u);
+  EXPECT_EQ(s.realtime, 1);
 }
 
 }  // namespace
