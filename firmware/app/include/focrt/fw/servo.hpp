@@ -23,7 +23,6 @@
 #include "focrt/foc/current_loop.hpp"
 #include "focrt/foc/fast_trig.hpp"
 #include "focrt/foc/field_weakening.hpp"
-#include "focrt/foc/svpwm.hpp"
 #include "focrt/foc/thermal.hpp"
 #include "focrt/foc/transforms.hpp"
 #include "focrt/fw/command.hpp"
@@ -32,6 +31,7 @@
 #include "focrt/fw/double_buffer.hpp"
 #include "focrt/fw/hal.hpp"
 #include "focrt/fw/modes.hpp"
+#include "focrt/fw/modulator.hpp"
 
 namespace focrt::fw {
 
@@ -373,8 +373,9 @@ class Servo {
     const T cd = T(1) - d2 * (T(0.5) - d2 * (T(1) / T(24)));
     const T s = sc_.sin * cd + sc_.cos * sd;
     const T c = sc_.cos * cd - sc_.sin * sd;
-    const auto pwm = foc::svpwm_min_max(foc::inverse_park(v, s, c), vbus_V_);
-    PhaseDuties<T> duty{pwm.duty.a, d.invert ? pwm.duty.c : pwm.duty.b, d.invert ? pwm.duty.b : pwm.duty.c};
+    const T inv_vbus = vbus_V_ > T(0) ? T(1) / vbus_V_ : T(0);
+    const PhaseDuties<T> m = isr_modulate(foc::inverse_park(v, s, c), inv_vbus);
+    const PhaseDuties<T> duty{m.a, d.invert ? m.c : m.b, d.invert ? m.b : m.c};
     hal_.isr_set_duties(duty);
     gates_ = Gates::kOn;
     hal_.isr_set_gates(Gates::kOn);
