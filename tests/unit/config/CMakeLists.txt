@@ -8,3 +8,6 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/firmware/app/include/focrt/fw/config.hpp)
   focrt_add_gtest(NAME test_config_firmware_keys LABEL unit SOURCES firmware_keys_test.cpp LIBS focrt::config)
   target_include_directories(test_config_firmware_keys PRIVATE ${PROJECT_SOURCE_DIR}/firmware/app/include)
 endif()
+
+focrt_add_gtest(NAME test_config_cyclonedds LABEL unit SOURCES cyclonedds_config_test.cpp)
+target_compile_definitions(test_config_cyclonedds PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
