@@ -28,8 +28,9 @@ add_library(focrt_telemetry STATIC
   src/record.cpp
   src/plot.cpp
   src/bridge.cpp
+  src/deployment.cpp
 )
 add_library(focrt::telemetry ALIAS focrt_telemetry)
 target_include_directories(focrt_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(focrt_telemetry PUBLIC focrt_dds_types focrt::interfaces)
+target_link_libraries(focrt_telemetry PUBLIC focrt_dds_types focrt::interfaces focrt::config)
 target_compile_features(focrt_telemetry PUBLIC cxx_std_20)

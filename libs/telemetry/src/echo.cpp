@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "focrt/telemetry/convert.hpp"
+#include "focrt/telemetry/deployment.hpp"
 #include "focrt/telemetry/endpoint.hpp"
 #include "focrt/telemetry/tools.hpp"
 
@@ -148,7 +149,7 @@ int echo_loop(const EchoOptions& opt, const Participant& p, TopicKind kind, cons
   const std::int64_t start = monotonic_now_ns();
   std::uint64_t printed = 0;
   for (;;) {
-    if (opt.stop != nullptr && opt.stop->load()) break;
+    if (opt.should_stop && opt.should_stop()) break;
     if (opt.duration_s > 0.0 && static_cast<double>(monotonic_now_ns() - start) * 1e-9 >= opt.duration_s)
       break;
     if (reader->wait(DDS_MSECS(100)) != Status::kOk) continue;
@@ -226,7 +227,18 @@ bool parse_dds_args(std::vector<std::string>& args, DdsConfig& dds, std::string&
       return true;
     };
     std::string v;
-    if (a == "--robot") {
+    if (a == "--deployment") {
+      if (!value(v)) return false;
+      auto d = config::load_deployment(v);
+      if (!d) {
+        if (error) *error = d.error();
+        return false;
+      }
+      std::string warning;
+      dds = dds_config_from(*d, &warning);
+      if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+      robot = d->robot;
+    } else if (a == "--robot") {
       if (!value(robot)) return false;
     } else if (a == "--domain") {
       if (!value(v)) return false;

@@ -76,7 +76,7 @@ int run_record(const RecordOptions& opt) {
   const std::int64_t start = monotonic_now_ns();
   std::int64_t last_flush = start;
   for (;;) {
-    if (opt.stop != nullptr && opt.stop->load()) break;
+    if (opt.should_stop && opt.should_stop()) break;
     const std::int64_t now = monotonic_now_ns();
     if (opt.duration_s > 0.0 && static_cast<double>(now - start) * 1e-9 >= opt.duration_s) break;
     (void)dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(100));

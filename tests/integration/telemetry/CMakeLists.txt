@@ -16,3 +16,18 @@ target_compile_definitions(test_telemetry_dds PRIVATE
   FOCRT_TELEMETRY_SUBSCRIBER="$<TARGET_FILE:telemetry_subscriber>"
   FOCRT_ROS2_JOINT_STATE_READER="$<TARGET_FILE:ros2_joint_state_reader>")
 add_dependencies(test_telemetry_dds telemetry_subscriber ros2_joint_state_reader)
+
+# The real focrt-telemetry process between iceoryx (its own RouDi) and DDS.
+if(TARGET focrt-telemetry)
+  add_executable(shm_motor_states_publisher shm_motor_states_publisher.cpp)
+  target_link_libraries(shm_motor_states_publisher PRIVATE focrt::ipc)
+  focrt_add_gtest(NAME test_telemetry_process LABEL integration RUN_SERIAL TIMEOUT 120
+    SOURCES test_telemetry_process.cpp
+    LIBS focrt::ipc)
+  target_compile_definitions(test_telemetry_process PRIVATE
+    FOCRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FOCRT_TELEMETRY_BINARY="$<TARGET_FILE:focrt-telemetry>"
+    FOCRT_TELEMETRY_SUBSCRIBER="$<TARGET_FILE:telemetry_subscriber>"
+    FOCRT_SHM_PUBLISHER="$<TARGET_FILE:shm_motor_states_publisher>")
+  add_dependencies(test_telemetry_process focrt-telemetry telemetry_subscriber shm_motor_states_publisher)
+endif()

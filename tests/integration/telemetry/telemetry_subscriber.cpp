@@ -5,7 +5,7 @@
 //       status and fault event it gets: "STATUS <seq> <state> <reason>", "FAULT <seq> <motor> <code>"
 //   telemetry_subscriber stall  DOMAIN ROBOT SECONDS KIND     reliable motor_states reader (KIND keep_last
 //       or keep_all) that never takes a sample; exits after SECONDS
-// Each prints READY once its readers exist.
+// Each prints READY once its readers exist; seq also prints MATCHED once it has discovered a writer.
 #include <unistd.h>
 
 #include <cinttypes>
@@ -36,6 +36,16 @@ int run_seq(const ft::Participant& p, const std::string& robot, std::uint64_t co
   }
   std::printf("READY\n");
   std::fflush(stdout);
+  // MATCHED once a writer is discovered, so a test can start its stream only then.
+  for (int i = 0; i < 10000; ++i) {
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(r->handle(), &st) >= 0 && st.current_count > 0) {
+      std::printf("MATCHED\n");
+      std::fflush(stdout);
+      break;
+    }
+    dds_sleepfor(DDS_MSECS(1));
+  }
   std::uint64_t received = 0, first = 0, last = 0, gaps = 0, out_of_order = 0, duplicates = 0;
   const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
   while (received < count && dds_time() < deadline) {

@@ -4,12 +4,12 @@
 //   run_record  writes every focrt topic into a record file (record_file.hpp) until stopped
 //   run_plot    renders a record file to images with gnuplot (joint tracking, currents, latency histograms)
 // Each returns a process exit status (0 = success) and prints errors to stderr. They never install signal
-// handlers: the caller passes a stop flag (set it from SIGINT) and optional limits.
+// handlers: the caller passes a should_stop predicate (e.g. reading its SIGINT flag) and optional limits.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,7 +24,7 @@ struct EchoOptions {
   std::uint64_t max_samples = 0;  // 0 = until stopped
   double duration_s = 0.0;        // 0 = until stopped
   std::FILE* out = stdout;
-  const std::atomic<bool>* stop = nullptr;
+  std::function<bool()> should_stop;  // polled every 100 ms; e.g. the SIGINT flag
 };
 [[nodiscard]] int run_echo(const EchoOptions& options);
 
@@ -35,7 +35,7 @@ struct RecordOptions {
   double duration_s = 0.0;           // 0 = until stopped
   std::int32_t reader_depth = 2000;  // per-topic reader history: a slow disk may lag ~2 s at 1 kHz
   std::FILE* log = stderr;
-  const std::atomic<bool>* stop = nullptr;
+  std::function<bool()> should_stop;  // polled every 100 ms; e.g. the SIGINT flag
 };
 [[nodiscard]] int run_record(const RecordOptions& options);
 
@@ -50,8 +50,9 @@ struct PlotOptions {
 // Writes the list of image files it produced into `written` if given.
 [[nodiscard]] int run_plot(const PlotOptions& options, std::vector<std::string>* written = nullptr);
 
-// Parses the DDS/robot options shared by the tools: --robot NAME, --domain N, --interface IF (repeatable;
-// replaces the loopback default), --peer ADDR (repeatable), --multicast, --cyclone-config XML_OR_URI.
+// Parses the DDS/robot options shared by the tools: --deployment FILE (robot, domain and Cyclone file from
+// the deployment), --robot NAME, --domain N, --interface IF (repeatable; replaces the loopback default),
+// --peer ADDR (repeatable), --multicast, --cyclone-config XML_OR_URI. Later options override earlier ones.
 // Removes what it consumed from args; returns false with `error` set on a malformed option.
 bool parse_dds_args(std::vector<std::string>& args, DdsConfig& dds, std::string& robot, std::string* error);
 

@@ -1,0 +1,220 @@
+#include "telemetry_app.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
+#include "focrt/rt/latency_histogram.hpp"
+#include "focrt/rt/process_table.hpp"
+#include "focrt/rt/stop_signal.hpp"
+#include "focrt/rt/systemd_notify.hpp"
+#include "focrt/telemetry/bridge.hpp"
+#include "focrt/telemetry/deployment.hpp"
+
+namespace focrt::telemetry_app {
+namespace {
+
+namespace fi = focrt::interfaces;
+namespace ft = focrt::telemetry;
+
+constexpr const char* kProcess = "focrt-telemetry";
+
+template <class T>
+std::optional<ipc::Subscriber<T>> subscribe(const std::string& robot, std::uint64_t depth,
+                                            ipc::Waiter& waiter, std::string_view suffix = "") {
+  ipc::SubscriberOptions o;
+  o.queue_capacity = depth;
+  auto s = ipc::Subscriber<T>::create(robot, o, suffix);
+  if (!s) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, s.error().c_str());
+    return std::nullopt;
+  }
+  std::optional<ipc::Subscriber<T>> out(std::move(s.value()));
+  if (!waiter.attach(*out)) {
+    std::fprintf(stderr, "%s: cannot attach %s to the waitset\n", kProcess, fi::TopicName<T>::kValue);
+    return std::nullopt;
+  }
+  return out;
+}
+
+void summary(const ft::BridgeCounters& c, std::uint64_t dropped) {
+  auto line = [](const char* name, const ft::TopicCounters& t) {
+    std::fprintf(stderr,
+                 "  %-18s received %10" PRIu64 "  published %10" PRIu64 "  decimated %10" PRIu64
+                 "  write failures %" PRIu64 "\n",
+                 name, t.received, t.published, t.decimated, t.write_failures);
+  };
+  line("motor_states", c.motor_states);
+  line("joint_states", c.joint_states);
+  line("motor_commands", c.motor_commands);
+  line("joint_commands", c.joint_commands);
+  line("supervisor_status", c.supervisor_status);
+  line("loop_stats", c.loop_stats);
+  line("faults", c.faults);
+  std::fprintf(stderr, "  shared-memory samples dropped (queue overflow): %" PRIu64 "\n", dropped);
+}
+
+}  // namespace
+
+int run_telemetry(const config::Deployment& d, const Options& opt) {
+  // ---- configure
+  if (d.telemetry.setpoints_enabled) {
+    std::fprintf(
+        stderr,
+        "%s: telemetry.setpoints_enabled is true, but this build has no shared-memory set-point topic "
+        "for focrt-impedance to read, so DDS set-points could not reach the controller; set it to false\n",
+        kProcess);
+    return 1;
+  }
+  if (auto problem = ft::telemetry_priority_problem(d)) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, problem->c_str());
+    return 1;
+  }
+  if (auto st = rt::install_stop_signal_handlers(); !st) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
+    return 1;
+  }
+  if (auto st = ipc::init_runtime(std::string(kProcess) + "-" + d.robot); !st) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
+    return 1;
+  }
+  auto waiter_r = ipc::Waiter::create();
+  if (!waiter_r) return 1;
+  ipc::Waiter& waiter = waiter_r.value();
+  const std::string& robot = d.robot;
+  auto ms = subscribe<fi::MotorStates>(robot, opt.queue_capacity, waiter);
+  auto mc = subscribe<fi::MotorCommands>(robot, opt.queue_capacity, waiter);
+  auto jc = subscribe<fi::JointCommands>(robot, opt.queue_capacity, waiter);
+  auto ss = subscribe<fi::SupervisorStatus>(robot, std::min<std::uint64_t>(opt.queue_capacity, 64), waiter);
+  if (!ms || !mc || !jc || !ss) return 1;
+  std::vector<ipc::Subscriber<fi::LoopStats>> ls;
+  for (const auto& p : rt::kProcessTable) {
+    if (p.name == kProcess || p.name == "iox-roudi") continue;
+    auto s = subscribe<fi::LoopStats>(robot, 4, waiter, p.name);
+    if (!s) return 1;
+    ls.push_back(std::move(*s));
+  }
+
+  std::string warning;
+  const ft::BridgeConfig bc = ft::bridge_config_from(d, &warning);
+  if (!warning.empty()) std::fprintf(stderr, "%s: warning: %s\n", kProcess, warning.c_str());
+  std::string error;
+  auto bridge = ft::Bridge::create(bc, &error);
+  if (!bridge) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, error.c_str());
+    return 1;
+  }
+
+  // ---- activate (after the iceoryx and Cyclone threads exist, so they keep the default policy)
+  const auto rtc = config::rt_config_for(d, kProcess);
+  if (!rtc) return 1;
+  rt::RtConfig rc = *rtc;
+  rc.lock_memory = false;  // best effort by design; Cyclone grows its buffers on demand
+  const rt::RtSetupReport report = rt::setup_realtime(rc);
+  if (!report.ok) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+    return 1;
+  }
+  if (!report.message.empty()) std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+  rt::SystemdNotifier notifier;
+  notifier.ready();
+  std::fprintf(stderr, "%s: bridging robot '%s' to DDS domain %d (motor_states %.0f Hz); Ctrl-C to stop\n",
+               kProcess, robot.c_str(), d.telemetry.domain_id, bc.motor_states_hz);
+
+  // ---- loop
+  rt::LatencyHistogram work;  // time to drain one wake-up's samples
+  rt::LatencyHistogram wake;  // sample publish → bridge take (shared-memory delivery + scheduling)
+  fi::LoopStats own;
+  std::snprintf(own.process.data(), own.process.size(), "%s", kProcess);
+  own.pid = static_cast<std::uint32_t>(getpid());
+  own.period_ns = 0;
+  own.realtime = report.realtime ? 1 : 0;
+  const std::int64_t start = ft::monotonic_now_ns();
+  std::int64_t next_stats = start + 1'000'000'000;
+  auto dropped = [&]() {
+    std::uint64_t n = ms->sequence_gaps() + mc->sequence_gaps() + jc->sequence_gaps() + ss->sequence_gaps();
+    for (auto& s : ls) n += s.sequence_gaps();
+    return n;
+  };
+  auto& stop = rt::process_stop_flag();
+  while (!stop.requested()) {
+    const std::int64_t now = ft::monotonic_now_ns();
+    if (opt.duration_s > 0.0 && static_cast<double>(now - start) * 1e-9 >= opt.duration_s) break;
+    (void)waiter.wait_for_ns(50'000'000);
+    const std::int64_t t0 = ft::monotonic_now_ns();
+    bool any = false;
+    while (ms->take_with([&](const fi::MotorStates& m) {
+      const std::int64_t t = ft::monotonic_now_ns();
+      wake.record(t - m.publish_time_ns);
+      bridge->on_motor_states(m, t);
+    })) {
+      any = true;
+    }
+    while (mc->take_with(
+        [&](const fi::MotorCommands& m) { bridge->on_motor_commands(m, ft::monotonic_now_ns()); })) {
+      any = true;
+    }
+    while (jc->take_with(
+        [&](const fi::JointCommands& m) { bridge->on_joint_commands(m, ft::monotonic_now_ns()); })) {
+      any = true;
+    }
+    while (ss->take_with(
+        [&](const fi::SupervisorStatus& m) { bridge->on_supervisor_status(m, ft::monotonic_now_ns()); })) {
+      any = true;
+    }
+    for (auto& s : ls) {
+      while (s.take_with([&](const fi::LoopStats& m) { bridge->on_loop_stats(m, ft::monotonic_now_ns()); })) {
+        any = true;
+      }
+    }
+    const std::int64_t t1 = ft::monotonic_now_ns();
+    if (any) {
+      work.record(t1 - t0);
+      ++own.cycles;
+    }
+    notifier.kick_if_due(t1);
+    if (t1 >= next_stats) {
+      next_stats += 1'000'000'000;
+      own.seq += 1;
+      own.publish_time_ns = t1;
+      own.dropped_samples = dropped();
+      auto fill = [](fi::LatencySummary& s, const rt::LatencyHistogram& h) {
+        s.count = h.count();
+        s.p50_ns = h.percentile_ns(0.50);
+        s.p99_ns = h.percentile_ns(0.99);
+        s.p999_ns = h.percentile_ns(0.999);
+        s.max_ns = h.max_ns();
+        s.mean_ns = h.mean_ns();
+      };
+      fill(own.wake_latency, wake);
+      fill(own.cycle_time, work);
+      const std::size_t nb = std::min(own.cycle_time_buckets.size(), work.buckets().size());
+      std::copy_n(work.buckets().begin(), nb, own.cycle_time_buckets.begin());
+      bridge->on_loop_stats(own, t1);
+      if (opt.verbose) {
+        const auto& c = bridge->counters();
+        std::fprintf(stderr,
+                     "%s: motor_states in %" PRIu64 " out %" PRIu64 "  subscribers %u  dropped %" PRIu64
+                     "  wake p99 %.1f us\n",
+                     kProcess, c.motor_states.received, c.motor_states.published,
+                     bridge->subscribers(ft::TopicKind::kMotorStates), own.dropped_samples,
+                     static_cast<double>(own.wake_latency.p99_ns) * 1e-3);
+      }
+    }
+  }
+
+  // ---- deactivate
+  notifier.stopping();
+  std::fprintf(stderr, "%s: stopped\n", kProcess);
+  summary(bridge->counters(), dropped());
+  return 0;
+}
+
+}  // namespace focrt::telemetry_app

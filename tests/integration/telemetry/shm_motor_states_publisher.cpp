@@ -1,0 +1,65 @@
+// Shared-memory side of the telemetry process test: registers with RouDi, waits for a subscriber (the
+// telemetry process), then publishes COUNT 12-motor MotorStates at 1 kHz (seq 1..COUNT).
+// Usage: shm_motor_states_publisher ROBOT COUNT
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
+
+namespace fi = focrt::interfaces;
+
+namespace {
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s ROBOT COUNT\n", argv[0]);
+    return 2;
+  }
+  const std::string robot = argv[1];
+  const int count = std::atoi(argv[2]);
+  if (auto s = focrt::ipc::init_runtime("telemetry-test-publisher-" + std::to_string(getpid())); !s) {
+    std::fprintf(stderr, "%s\n", s.message().c_str());
+    return 3;
+  }
+  auto pub = focrt::ipc::Publisher<fi::MotorStates>::create(robot);
+  if (!pub) return 3;
+  for (int i = 0; i < 2000 && !pub->has_subscribers(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (!pub->has_subscribers()) {
+    std::fprintf(stderr, "no subscriber\n");
+    return 4;
+  }
+  std::int64_t t = now_ns();
+  int failures = 0;
+  for (int k = 1; k <= count; ++k) {
+    t += 1'000'000;
+    timespec ts{static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    const bool ok = pub->publish_with([&](fi::MotorStates& m) {
+      m.motor_count = 12;
+      m.seq = static_cast<std::uint64_t>(k);
+      m.sample_time_ns = t;
+      for (std::uint32_t i = 0; i < 12; ++i) {
+        m.motors[i].id = static_cast<std::uint8_t>(i + 1);
+        m.motors[i].position_rad = 0.001 * k;
+      }
+      m.publish_time_ns = now_ns();
+    });
+    failures += ok ? 0 : 1;
+  }
+  std::printf("PUBLISHED %d failures %d\n", count, failures);
+  return failures == 0 ? 0 : 1;
+}

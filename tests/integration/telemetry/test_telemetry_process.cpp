@@ -1,0 +1,155 @@
+// The real focrt-telemetry binary between iceoryx and DDS: a 1 kHz MotorStates stream published into shared
+// memory reaches a DDS subscriber in another process whole and in order, the process runs at the
+// process-table priority (below the RT processes), and SIGTERM ends it cleanly. Starts its own RouDi.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "focrt/ipc/runtime.hpp"
+
+extern char** environ;
+
+namespace {
+
+constexpr int kDomain = 51;
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class Child {
+ public:
+  Child(std::vector<std::string> args, const std::string& out_path) : out_(out_path) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ok_ = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) == 0;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    std::remove(out_.c_str());
+  }
+  bool ok() const { return ok_; }
+  std::string output() const { return slurp(out_); }
+  bool wait_for_text(const std::string& text, double timeout_s) const {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      if (output().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  void signal(int sig) const { kill(pid_, sig); }
+  // Exit status, or -1 if it did not exit within timeout_s.
+  int wait_exit(double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        reaped_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return -1;
+  }
+  pid_t pid() const { return pid_; }
+
+ private:
+  std::string out_;
+  pid_t pid_ = -1;
+  bool ok_ = false;
+  bool reaped_ = false;
+};
+
+// sim_quadruped.yaml with this test's robot name, DDS domain and the shipped loopback Cyclone file.
+std::string write_deployment(const std::string& robot) {
+  std::string yaml = slurp(std::string(FOCRT_SOURCE_DIR) + "/config/sim_quadruped.yaml");
+  yaml = std::regex_replace(yaml, std::regex("\nrobot: [a-z0-9_-]+"), "\nrobot: " + robot);
+  yaml = std::regex_replace(yaml, std::regex("domain_id: [0-9]+"), "domain_id: " + std::to_string(kDomain));
+  yaml = std::regex_replace(yaml, std::regex("cyclonedds_config: [^\n]+"),
+                            std::string("cyclonedds_config: ") + FOCRT_SOURCE_DIR + "/config/cyclonedds.xml");
+  yaml = std::regex_replace(yaml, std::regex("motor_states_hz: [0-9.]+"), "motor_states_hz: 1000.0");
+  const std::string path = "/tmp/focrt_tel_proc_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << yaml;
+  return path;
+}
+
+}  // namespace
+
+TEST(TelemetryProcess, BridgesAOneKilohertzShmStreamToADdsSubscriberWholeAndStopsOnSigterm) {
+  if (focrt::ipc::roudi_running()) GTEST_SKIP() << "another RouDi runs on this host; this test needs its own";
+  focrt::ipc::RoudiProcess::Options ro;
+  ro.config_file = std::string(FOCRT_SOURCE_DIR) + "/config/roudi.toml";
+  auto roudi = focrt::ipc::RoudiProcess::start(ro);
+  ASSERT_TRUE(roudi.ok()) << roudi.error();
+
+  const std::string robot = "telproc" + std::to_string(getpid());
+  const std::string deployment = write_deployment(robot);
+  const std::string pid = std::to_string(getpid());
+  Child bridge({FOCRT_TELEMETRY_BINARY, deployment, "--duration", "60"}, "/tmp/focrt_tel_proc_bridge_" + pid);
+  ASSERT_TRUE(bridge.ok());
+  constexpr int kSamples = 3000;
+  Child sub(
+      {FOCRT_TELEMETRY_SUBSCRIBER, "seq", std::to_string(kDomain), robot, std::to_string(kSamples), "30"},
+      "/tmp/focrt_tel_proc_sub_" + pid);
+  ASSERT_TRUE(sub.ok());
+  ASSERT_TRUE(bridge.wait_for_text("bridging robot", 15.0)) << bridge.output();
+  ASSERT_TRUE(sub.wait_for_text("MATCHED", 15.0)) << sub.output();
+  // The process table puts focrt-telemetry on SCHED_OTHER: check the running process.
+  EXPECT_EQ(sched_getscheduler(bridge.pid()), SCHED_OTHER);
+
+  // The shared-memory publisher is a separate process: stopping RouDi signals every process registered with
+  // it, and this test process must outlive RouDi.
+  Child pub({FOCRT_SHM_PUBLISHER, robot, std::to_string(kSamples)}, "/tmp/focrt_tel_proc_pub_" + pid);
+  ASSERT_TRUE(pub.ok());
+  EXPECT_EQ(pub.wait_exit(30.0), 0) << pub.output();
+  EXPECT_EQ(sub.wait_exit(30.0), 0) << sub.output();
+  EXPECT_NE(sub.output().find("RESULT received 3000 first 1 last 3000 gaps 0 out_of_order 0 duplicates 0"),
+            std::string::npos)
+      << sub.output();
+
+  bridge.signal(SIGTERM);
+  EXPECT_EQ(bridge.wait_exit(10.0), 0) << bridge.output();
+  EXPECT_NE(bridge.output().find("shared-memory samples dropped (queue overflow): 0"), std::string::npos)
+      << bridge.output();
+  std::remove(deployment.c_str());
+  EXPECT_TRUE(roudi->stop());
+}
+
+TEST(TelemetryProcess, RefusesAPriorityAtOrAboveTheRtProcesses) {
+  const std::string robot = "telprio" + std::to_string(getpid());
+  std::string yaml = slurp(write_deployment(robot));
+  // As high as the transport (80): must be refused.
+  yaml = std::regex_replace(yaml, std::regex("\nprocesses:\n"),
+                            "\nprocesses:\n  focrt-telemetry:\n    priority: 80\n");
+  const std::string path = "/tmp/focrt_tel_prio_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << yaml;
+  Child bridge({FOCRT_TELEMETRY_BINARY, path}, "/tmp/focrt_tel_prio_out_" + std::to_string(getpid()));
+  ASSERT_TRUE(bridge.ok());
+  EXPECT_EQ(bridge.wait_exit(10.0), 1) << bridge.output();
+  EXPECT_NE(bridge.output().find("not below"), std::string::npos) << bridge.output();
+  std::remove(path.c_str());
+}
