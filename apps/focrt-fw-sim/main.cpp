@@ -1,0 +1,301 @@
+// focrt-fw-sim: one simulated motor controller — the SIL firmware with its CAN register server, console
+// and simulated flash — driven by CAN frames.
+//   Replay/script mode (default): reads one frame per line from FILE or stdin (candump log, cansend or
+//   fdcanusb `can send` form, plus `wait SECONDS` and '#' comments), feeds each to the controller at the
+//   current simulated instant and prints the replies in the style of the input line. Simulated time
+//   advances by --dt per frame line, or by the candump timestamps (--timing log).
+//   Bus mode (--bus NAME): attaches to a libs/can SimBus and serves frames for --id, either paced to wall
+//   time (--pace realtime) or advancing a fixed simulated time per received frame (--pace lockstep:S).
+// Exit status: 0 on success, 1 on malformed input (the message names the line and the field), 2 on usage.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "focrt/can/sim_bus.hpp"
+#include "focrt/fw/can/host/frame_text.hpp"
+#include "focrt/fw/can/host/simulated_controller.hpp"
+#include "focrt/motor/presets.hpp"
+
+namespace {
+
+using Real = float;  // the firmware's scalar on the MCU
+using Controller = focrt::fw::can::host::SimulatedController<Real>;
+namespace host = focrt::fw::can::host;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop.store(true);
+}
+
+struct Options {
+  int id = 1;
+  double dt_s = 0.001;
+  bool log_timing = false;
+  std::string motor = "x4114";
+  double vbus_V = 24.0;
+  std::string flash_file;
+  std::string input = "-";
+  std::string bus;
+  bool lockstep = false;
+  double lockstep_s = 0.001;
+  double duration_s = 0.0;  // bus mode: 0 = until SIGINT/SIGTERM
+};
+
+void usage() {
+  std::cerr << "usage: focrt-fw-sim [options] [FILE|-]\n"
+               "       focrt-fw-sim --bus NAME [options]\n"
+               "  --id N              controller CAN id, 1..126 (default 1)\n"
+               "  --motor NAME        x4114 | gimbal4822 | ipm (default x4114)\n"
+               "  --vbus V            bus voltage (default 24)\n"
+               "  --flash FILE        load the simulated flash from FILE at boot, save it back at exit\n"
+               "  --dt S              simulated seconds per frame line (default 0.001)\n"
+               "  --timing log        advance by the candump timestamps instead of --dt\n"
+               "  --bus NAME          serve a SimBus instead of reading lines\n"
+               "  --pace realtime     bus mode: simulated time follows wall time (default)\n"
+               "  --pace lockstep:S   bus mode: advance S simulated seconds per received frame\n"
+               "  --duration S        bus mode: stop after S wall seconds (default: at SIGINT/SIGTERM)\n";
+}
+
+std::optional<double> number(const char* s) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0') return std::nullopt;
+  return v;
+}
+
+std::optional<Options> parse_args(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    if (a == "--id") {
+      const char* v = value();
+      const auto n = v ? number(v) : std::nullopt;
+      if (!n || *n < 1 || *n > 126 || *n != static_cast<int>(*n)) return std::nullopt;
+      o.id = static_cast<int>(*n);
+    } else if (a == "--dt") {
+      const char* v = value();
+      const auto n = v ? number(v) : std::nullopt;
+      if (!n || !(*n >= 0)) return std::nullopt;
+      o.dt_s = *n;
+    } else if (a == "--timing") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      const std::string t = v;
+      if (t == "log") {
+        o.log_timing = true;
+      } else if (t != "fixed") {
+        return std::nullopt;
+      }
+    } else if (a == "--motor") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.motor = v;
+    } else if (a == "--vbus") {
+      const char* v = value();
+      const auto n = v ? number(v) : std::nullopt;
+      if (!n || !(*n > 0)) return std::nullopt;
+      o.vbus_V = *n;
+    } else if (a == "--flash") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.flash_file = v;
+    } else if (a == "--bus") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.bus = v;
+    } else if (a == "--pace") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      const std::string p = v;
+      if (p == "realtime") {
+        o.lockstep = false;
+      } else if (p.rfind("lockstep:", 0) == 0) {
+        const auto n = number(p.c_str() + 9);
+        if (!n || !(*n > 0)) return std::nullopt;
+        o.lockstep = true;
+        o.lockstep_s = *n;
+      } else {
+        return std::nullopt;
+      }
+    } else if (a == "--duration") {
+      const char* v = value();
+      const auto n = v ? number(v) : std::nullopt;
+      if (!n || !(*n > 0)) return std::nullopt;
+      o.duration_s = *n;
+    } else if (a == "-h" || a == "--help") {
+      return std::nullopt;
+    } else if (!a.empty() && a[0] == '-' && a != "-") {
+      std::cerr << "focrt-fw-sim: unknown option " << a << "\n";
+      return std::nullopt;
+    } else {
+      o.input = a;
+    }
+  }
+  return o;
+}
+
+std::optional<focrt::motor::MotorParams<Real>> preset(const std::string& name) {
+  if (name == "x4114") return focrt::motor::x4114_class<Real>();
+  if (name == "gimbal4822") return focrt::motor::gimbal_4822_class<Real>();
+  if (name == "ipm") return focrt::motor::ipm_servo_class<Real>();
+  return std::nullopt;
+}
+
+std::vector<std::uint8_t> read_flash_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return {};
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+bool write_flash_file(const std::string& path, std::span<const std::uint8_t> bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return static_cast<bool>(f);
+}
+
+int run_lines(Controller& c, const Options& o, std::istream& in) {
+  std::string text;
+  std::size_t line_no = 0;
+  std::optional<std::int64_t> t0_us;    // first candump timestamp (the simulated clock's origin)
+  std::optional<std::int64_t> last_us;  // previous candump timestamp
+  while (std::getline(in, text)) {
+    ++line_no;
+    const host::LineParse p = host::parse_input_line(text, line_no);
+    if (!p.line) {
+      std::cerr << "focrt-fw-sim: " << p.error.to_string() << "\n";
+      return 1;
+    }
+    const host::InputLine& l = *p.line;
+    if (l.kind == host::InputLine::Kind::kNothing) continue;
+    if (l.kind == host::InputLine::Kind::kWait) {
+      c.advance(l.wait_s);
+      continue;
+    }
+    if (l.style == host::LineStyle::kCandump && o.log_timing) {
+      if (!t0_us) t0_us = l.time_us;
+      if (last_us && l.time_us < *last_us) {
+        std::cerr << "focrt-fw-sim: line " << line_no << ": timestamp: earlier than the previous line\n";
+        return 1;
+      }
+      if (last_us) c.advance(static_cast<double>(l.time_us - *last_us) * 1e-6);
+      last_us = l.time_us;
+    }
+    if (!t0_us && l.style == host::LineStyle::kCandump) t0_us = l.time_us;
+    const auto reply = c.on_frame(l.frame);
+    if (l.style == host::LineStyle::kFdcanusb) std::cout << "OK\n";
+    if (reply) {
+      const std::int64_t now_us = (l.style == host::LineStyle::kCandump && o.log_timing)
+                                      ? l.time_us
+                                      : t0_us.value_or(0) + std::llround(c.time_s() * 1e6);
+      std::cout << host::format_frame_line(l.style, *reply, now_us,
+                                           l.interface.empty() ? "can0" : l.interface)
+                << "\n";
+    }
+    if (!o.log_timing || l.style != host::LineStyle::kCandump) c.advance(o.dt_s);
+  }
+  return 0;
+}
+
+int run_bus(Controller& c, const Options& o) {
+  auto opened = focrt::can::SimBus::open(o.bus);
+  if (!opened.bus) {
+    std::cerr << "focrt-fw-sim: cannot open SimBus '" << o.bus << "': " << opened.error << "\n";
+    return 1;
+  }
+  focrt::can::Bus& bus = *opened.bus;
+  // Frames for this id and broadcast, either id format (the destination is the low 7 bits).
+  const focrt::can::Filter filters[] = {
+      {static_cast<std::uint32_t>(o.id), 0x7f, false, false},
+      {0x7f, 0x7f, false, false},
+  };
+  if (bus.set_filters(filters) != focrt::can::Status::kOk) {
+    std::cerr << "focrt-fw-sim: cannot set filters\n";
+    return 1;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::cerr << "focrt-fw-sim: id " << o.id << " serving SimBus '" << o.bus << "' ("
+            << (o.lockstep ? "lockstep" : "realtime") << ")\n";
+  const auto start = std::chrono::steady_clock::now();
+  std::uint64_t frames = 0;
+  std::uint64_t replies = 0;
+  while (!g_stop.load()) {
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o.duration_s > 0 && wall_s >= o.duration_s) break;
+    if (!o.lockstep) c.advance(wall_s - c.time_s());  // catch up to wall time
+    focrt::can::Received rx;
+    const auto st = bus.receive(rx, std::chrono::microseconds(500));
+    if (st == focrt::can::Status::kTimeout) continue;
+    if (st != focrt::can::Status::kOk) {
+      std::cerr << "focrt-fw-sim: receive failed: " << focrt::can::to_string(st) << "\n";
+      return 1;
+    }
+    if (rx.is_error) continue;
+    ++frames;
+    if (const auto reply = c.on_frame(rx.frame)) {
+      const auto s = bus.send(*reply);
+      if (s == focrt::can::Status::kOk) ++replies;
+    }
+    if (o.lockstep) c.advance(o.lockstep_s);
+  }
+  std::cerr << "focrt-fw-sim: " << frames << " frames, " << replies << " replies, simulated " << c.time_s()
+            << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto opts = parse_args(argc, argv);
+  if (!opts) {
+    usage();
+    return 2;
+  }
+  const Options& o = *opts;
+  const auto motor = preset(o.motor);
+  if (!motor) {
+    std::cerr << "focrt-fw-sim: unknown motor '" << o.motor << "' (x4114, gimbal4822, ipm)\n";
+    return 2;
+  }
+  auto cfg = host::controller_config_for<Real>(static_cast<std::uint8_t>(o.id), *motor);
+  cfg.sil.vbus_V = static_cast<Real>(o.vbus_V);
+  std::vector<std::uint8_t> flash;
+  if (!o.flash_file.empty()) {
+    flash = read_flash_file(o.flash_file);
+    if (!flash.empty()) cfg.flash_image = std::span<const std::uint8_t>(flash);
+  }
+  Controller c(cfg);
+  if (!flash.empty() && c.boot_load() != focrt::fw::can::FlashLoad::kOk) {
+    std::cerr << "focrt-fw-sim: flash image in " << o.flash_file << " not used ("
+              << focrt::fw::can::to_string(c.boot_load()) << "), booted with defaults\n";
+  }
+  int rc = 0;
+  if (!o.bus.empty()) {
+    rc = run_bus(c, o);
+  } else if (o.input == "-") {
+    rc = run_lines(c, o, std::cin);
+  } else {
+    std::ifstream f(o.input);
+    if (!f) {
+      std::cerr << "focrt-fw-sim: cannot open " << o.input << "\n";
+      return 2;
+    }
+    rc = run_lines(c, o, f);
+  }
+  std::cout.flush();
+  if (!o.flash_file.empty() && !write_flash_file(o.flash_file, c.flash_bytes())) {
+    std::cerr << "focrt-fw-sim: cannot write " << o.flash_file << "\n";
+    return 1;
+  }
+  return rc;
+}
