@@ -2,7 +2,9 @@
 // budget, the thermal-model fault, flux braking. Expected values from physics and the configuration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "sim_helpers.hpp"
@@ -135,6 +137,58 @@ TEST(SilPlantStepping, OneRk4SubstepMatchesFourWithinHalfAPercent) {
   b->run_for(0.3);
   EXPECT_NEAR(a->true_velocity_rev_s(), b->true_velocity_rev_s(), 0.005 * 100.0);
   EXPECT_NEAR(a->status().i_q_A, b->status().i_q_A, 0.1);
+}
+
+}  // namespace
+}  // namespace focrt::fw::test
+
+namespace focrt::fw::test {
+namespace {
+
+TEST(SilVoltageLimit, CurrentModeRunsStablyUpToTheBackEmfLimit) {
+  // A free rotor under a constant current command accelerates until the back-EMF uses the whole voltage:
+  // the current loop then saturates and must stay stable (no runaway of i_d, no fault).
+  for (const auto& m : {motor::x4114_class<double>(), motor::gimbal_4822_class<double>()}) {
+    motor::PlantConfig<double> p = sil::plant_config_for(m);
+    sil::SilController<double> sil(p, sil::servo_config_for(p));
+    sil.command(current_cmd(0.0, 0.8 * m.continuous_current_A));
+    sil.run_for(1.0);
+    const auto s = sil.status();
+    EXPECT_EQ(s.fault, Fault::kNone);
+    const double vmax = 0.97 * 24.0 / std::sqrt(3.0);
+    const double top_rev_s = vmax / (m.flux_linkage_Wb * m.pole_pairs) / (2 * M_PI);
+    EXPECT_NEAR(sil.true_velocity_rev_s(), top_rev_s, 0.05 * top_rev_s);
+    EXPECT_LT(std::fabs(sil.plant().motor().state().id_A), 1.0);
+  }
+}
+
+TEST(SilPwmRate, ServoRunsAtOtherPwmRates) {
+  for (double rate : {15000.0, 25000.0, 60000.0}) {
+    auto rig = x4114_rig<double>();
+    rig.plant = sil::plant_config_for(motor::x4114_class<double>(), rate);
+    rig.servo = sil::servo_config_for(rig.plant);
+    rig.servo.current_bw_Hz = rate / 40.0;  // same bandwidth-to-rate ratio as the 40 kHz default
+    auto sil = make(rig);
+    sil->plant().motor().lock_speed(0.0);
+    sil->command(current_cmd(0.0, 10.0));
+    double peak = 0;
+    for (std::uint32_t n = 0; n < sil->periods_for(0.01); ++n) {
+      sil->step();
+      peak = std::max(peak, sil->plant().motor().state().iq_A);
+    }
+    EXPECT_NEAR(sil->plant().motor().state().iq_A, 10.0, 0.1) << rate;
+    EXPECT_LE(peak, 10.5) << rate;
+  }
+}
+
+TEST(SilPwmRate, ServoConfiguredForAnotherRateThanTheTimerFaultsWithTimingViolation) {
+  auto rig = x4114_rig<double>();
+  rig.servo.pwm_rate_Hz = 30000.0;  // the timer (plant) runs at 40 kHz
+  auto sil = make(rig);
+  sil->command(current_cmd(0.0, 1.0));
+  sil->step();
+  EXPECT_EQ(sil->status().fault, Fault::kTimingViolation);
+  EXPECT_EQ(sil->hal().applied_gates(), Gates::kOff);
 }
 
 }  // namespace
