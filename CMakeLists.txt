@@ -36,7 +36,7 @@ add_subdirectory(libs/protocol)
 add_subdirectory(firmware)
 
 if(FOCRT_HOST)
-  foreach(dir libs/can libs/ipc libs/config libs/telemetry interfaces rt apps)
+  foreach(dir libs/can libs/ipc libs/config libs/telemetry interfaces rt libs/robot libs/transport libs/sim apps)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

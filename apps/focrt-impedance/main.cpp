@@ -1,0 +1,174 @@
+// focrt-impedance: the controller (robot::ImpedanceController): joint-space spring-damper or Cartesian
+// impedance of the two-link leg, torque or moteus position-mode output (deployment `controller:`).
+//   subscribes: MotorStates (queue 1: always the newest)
+//   publishes:  JointCommands, ControllerHeartbeat (every cycle), LoopStats.focrt-impedance (10 Hz)
+// Lifecycle: configure → activate (SCHED_FIFO from the process table) → data-triggered loop on MotorStates
+// → SIGTERM: publish an unhealthy heartbeat and no further commands (the supervisor takes the safe action).
+#include <cstdio>
+#include <string>
+
+#include "focrt/config/deployment.hpp"
+#include "focrt/interfaces/messages.hpp"
+#include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/impedance.hpp"
+#include "focrt/robot/loop_report.hpp"
+#include "focrt/rt/clock.hpp"
+#include "focrt/rt/data_loop.hpp"
+#include "focrt/rt/process_setup.hpp"
+#include "focrt/rt/stop_signal.hpp"
+#include "focrt/rt/systemd_notify.hpp"
+#if FOCRT_APP_ALLOC_GUARD
+#include "focrt/rt/alloc_guard.hpp"
+#endif
+
+namespace {
+
+constexpr const char* kName = "focrt-impedance";
+using namespace focrt;
+
+void usage() {
+  std::fprintf(
+      stderr,
+      "usage: focrt-impedance --deployment FILE\n"
+      "  Wakes on MotorStates and publishes JointCommands (plus a heartbeat) from the deployment's\n"
+      "  controller: section (joint-space or Cartesian leg impedance, torque or position output).\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--deployment" && i + 1 < argc) {
+      path = argv[++i];
+    } else if (a == "--help" || a == "-h") {
+      usage();
+      return 0;
+    } else {
+      usage();
+      return 2;
+    }
+  }
+  if (path.empty()) {
+    usage();
+    return 2;
+  }
+  auto dep = config::load_deployment(path);
+  if (!dep) {
+    std::fprintf(stderr, "%s\n", dep.error().c_str());
+    return 1;
+  }
+  const config::Deployment& d = *dep;
+  auto ctl_r = robot::ImpedanceController::create(d);
+  if (!ctl_r) {
+    std::fprintf(stderr, "%s: %s\n", kName, ctl_r.error().c_str());
+    return 1;
+  }
+  robot::ImpedanceController& ctl = *ctl_r;
+  const auto spec = config::effective_process_rt(d, kName);
+  const double rate_hz = spec ? spec->rate_hz : 1000.0;
+  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
+  if (auto s = rt::install_stop_signal_handlers(); !s) {
+    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+    return 1;
+  }
+  if (auto s = ipc::init_runtime(std::string(kName) + "-" + d.robot); !s) {
+    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+    return 1;
+  }
+  auto states_sub = ipc::Subscriber<interfaces::MotorStates>::create(d.robot);
+  auto cmd_pub = ipc::Publisher<interfaces::JointCommands>::create(d.robot);
+  auto hb_pub = ipc::Publisher<interfaces::ControllerHeartbeat>::create(d.robot);
+  ipc::PublisherOptions latest;
+  latest.history_capacity = 1;
+  auto stats_pub = ipc::Publisher<interfaces::LoopStats>::create(d.robot, latest, kName);
+  auto waiter = ipc::Waiter::create();
+  if (!states_sub || !cmd_pub || !hb_pub || !stats_pub || !waiter) {
+    std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kName);
+    return 1;
+  }
+  if (auto s = waiter->attach(*states_sub); !s) {
+    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+    return 1;
+  }
+
+  auto cfg = config::rt_config_for(d, kName);
+  const rt::RtSetupReport rep = rt::setup_realtime(*cfg);
+  if (!rep.ok) {
+    std::fprintf(stderr, "%s\n", rep.message.c_str());
+    return 1;
+  }
+  if (!rep.message.empty()) std::fprintf(stderr, "%s\n", rep.message.c_str());
+  rt::SystemdNotifier notifier;
+  notifier.ready();
+  std::fprintf(stderr, "%s: running (robot %s, %s controller, %s)\n", kName, d.robot.c_str(),
+               ctl.cartesian() ? "cartesian" : "joint", rep.realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback");
+
+  interfaces::MotorStates states{};
+  std::uint64_t seq = 0, hb_seq = 0, stats_seq = 0;
+  robot::LoopFigures fig;
+  fig.period_ns = period_ns;
+  fig.realtime = rep.realtime;
+  rt::LatencyHistogram wake;
+  // Two missed producer periods are a deadline miss; one period of work is the budget.
+  rt::DataTriggeredLoop loop(2 * period_ns, period_ns);
+  std::int64_t next_stats_ns = rt::now_ns();
+  auto stats_tick = [&](std::int64_t now) {
+    if (now < next_stats_ns) return;
+    next_stats_ns = now + 100'000'000;
+    const auto& c = loop.counters();
+    fig.cycles = c.cycles;
+    fig.overruns = c.overruns;
+    fig.deadline_misses = c.deadline_misses;
+    fig.dropped_samples = states_sub->sequence_gaps();
+    stats_pub->publish_with([&](interfaces::LoopStats& s) {
+      robot::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
+      s.seq = ++stats_seq;
+    });
+    notifier.kick_if_due(now);
+  };
+#if FOCRT_APP_ALLOC_GUARD
+  rt::AllocationGuard guard;
+#endif
+  loop.run(
+      *waiter,
+      [&](const rt::DataCycleInfo& info) {
+        if (states_sub->take_latest(states) == 0) return;
+        wake.record(info.wake_ns - states.publish_time_ns);
+        cmd_pub->publish_with([&](interfaces::JointCommands& out) {
+          ctl.update(states, out);
+          out.seq = ++seq;
+          out.publish_time_ns = rt::now_ns();
+        });
+        hb_pub->publish_with([&](interfaces::ControllerHeartbeat& hb) {
+          hb.healthy = 1;
+          hb.seq = ++hb_seq;
+          hb.source_seq = states.seq;
+          hb.publish_time_ns = rt::now_ns();
+        });
+        stats_tick(info.wake_ns);
+      },
+      [&](const rt::DataCycleInfo& info) { stats_tick(info.wake_ns); });
+
+  long long allocations = -1;
+#if FOCRT_APP_ALLOC_GUARD
+  allocations = static_cast<long long>(guard.allocations());
+#endif
+  // Tell the supervisor at once that no more commands will come (it takes the safe action).
+  hb_pub->publish_with([&](interfaces::ControllerHeartbeat& hb) {
+    hb.healthy = 0;
+    hb.seq = ++hb_seq;
+    hb.source_seq = states.seq;
+    hb.publish_time_ns = rt::now_ns();
+  });
+  notifier.stopping();
+  const auto& c = loop.counters();
+  fig.cycles = c.cycles;
+  fig.overruns = c.overruns;
+  fig.deadline_misses = c.deadline_misses;
+  fig.dropped_samples = states_sub->sequence_gaps();
+  robot::print_exit_line(stderr, kName, fig, allocations);
+  return 0;
+}

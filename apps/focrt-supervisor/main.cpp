@@ -1,0 +1,254 @@
+// focrt-supervisor: FOC supervision and safety, the only publisher of MotorCommands (robot::Supervisor).
+//   subscribes: MotorStates (queue 1), JointCommands (queue 1), ControllerHeartbeat (queue 1),
+//               DiagnosticReply (configuring only)
+//   publishes:  MotorCommands, SupervisorStatus (every cycle, history 1), LoopStats.focrt-supervisor (10 Hz),
+//               DiagnosticRequest (configuring only)
+// Lifecycle: configure (deployment, ports) → push the motors' firmware keys through the transport's
+// diagnostic proxy and read them back, answering every MotorStates with stop commands meanwhile → activate
+// (SCHED_FIFO from the process table) → data-triggered loop on MotorStates + JointCommands → SIGTERM: stop
+// every motor, exit 0.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "focrt/config/deployment.hpp"
+#include "focrt/interfaces/diagnostic.hpp"
+#include "focrt/interfaces/messages.hpp"
+#include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/loop_report.hpp"
+#include "focrt/robot/supervisor.hpp"
+#include "focrt/rt/clock.hpp"
+#include "focrt/rt/data_loop.hpp"
+#include "focrt/rt/process_setup.hpp"
+#include "focrt/rt/stop_signal.hpp"
+#include "focrt/rt/systemd_notify.hpp"
+#if FOCRT_APP_ALLOC_GUARD
+#include "focrt/rt/alloc_guard.hpp"
+#endif
+
+namespace {
+
+constexpr const char* kName = "focrt-supervisor";
+using namespace focrt;
+
+void usage() {
+  std::fprintf(
+      stderr,
+      "usage: focrt-supervisor --deployment FILE\n"
+      "  The only source of MotorCommands: pushes each motor's firmware keys (motors[].firmware) through\n"
+      "  focrt-can-transport's diagnostic proxy and reads them back, then forwards the controller's\n"
+      "  JointCommands after vetting them against the deployment's limits, and commands the safe action\n"
+      "  (supervisor.safe_action) on any fault. SIGTERM/SIGINT stop every motor and end the process.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--deployment" && i + 1 < argc) {
+      path = argv[++i];
+    } else if (a == "--help" || a == "-h") {
+      usage();
+      return 0;
+    } else {
+      usage();
+      return 2;
+    }
+  }
+  if (path.empty()) {
+    usage();
+    return 2;
+  }
+  // ---- configure
+  auto dep = config::load_deployment(path);
+  if (!dep) {
+    std::fprintf(stderr, "%s\n", dep.error().c_str());
+    return 1;
+  }
+  const config::Deployment& d = *dep;
+  const auto spec = config::effective_process_rt(d, kName);
+  const double rate_hz = spec ? spec->rate_hz : 1000.0;
+  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
+  auto sup_r = robot::Supervisor::create(d, rate_hz);
+  if (!sup_r) {
+    std::fprintf(stderr, "%s: %s\n", kName, sup_r.error().c_str());
+    return 1;
+  }
+  robot::Supervisor& sup = *sup_r;
+  if (auto s = rt::install_stop_signal_handlers(); !s) {
+    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+    return 1;
+  }
+  if (auto s = ipc::init_runtime(std::string(kName) + "-" + d.robot); !s) {
+    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+    return 1;
+  }
+  auto states_sub = ipc::Subscriber<interfaces::MotorStates>::create(d.robot);
+  auto cmds_sub = ipc::Subscriber<interfaces::JointCommands>::create(d.robot);
+  auto hb_sub = ipc::Subscriber<interfaces::ControllerHeartbeat>::create(d.robot);
+  ipc::SubscriberOptions diag_opts;
+  diag_opts.queue_capacity = 8;
+  auto diag_sub = ipc::Subscriber<interfaces::DiagnosticReply>::create(d.robot, diag_opts);
+  auto out_pub = ipc::Publisher<interfaces::MotorCommands>::create(d.robot);
+  ipc::PublisherOptions latest;
+  latest.history_capacity = 1;
+  auto status_pub = ipc::Publisher<interfaces::SupervisorStatus>::create(d.robot, latest);
+  auto stats_pub = ipc::Publisher<interfaces::LoopStats>::create(d.robot, latest, kName);
+  auto diag_pub = ipc::Publisher<interfaces::DiagnosticRequest>::create(d.robot);
+  auto waiter = ipc::Waiter::create();
+  if (!states_sub || !cmds_sub || !hb_sub || !diag_sub || !out_pub || !status_pub || !stats_pub ||
+      !diag_pub || !waiter) {
+    std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kName);
+    return 1;
+  }
+  if (auto s = waiter->attach(*states_sub); !s) {
+    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+    return 1;
+  }
+  if (auto s = waiter->attach(*cmds_sub); !s) {
+    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+    return 1;
+  }
+
+  interfaces::MotorCommands out{};
+  interfaces::MotorStates states{};
+  interfaces::JointCommands cmds{};
+  interfaces::ControllerHeartbeat hb{};
+  interfaces::SupervisorStatus status{};
+  std::uint64_t out_seq = 0, status_seq = 0, stats_seq = 0;
+  auto publish_out = [&](std::int64_t now) {
+    out.seq = ++out_seq;
+    out.publish_time_ns = now;
+    out_pub->publish(out);
+  };
+  auto publish_status = [&](std::int64_t now) {
+    sup.fill_status(status, now);
+    status.seq = ++status_seq;
+    status.publish_time_ns = now;
+    status_pub->publish(status);
+  };
+
+  // ---- configure the motors (not RT: strings), answering every MotorStates with stop commands meanwhile.
+  if (sup.needs_configuration()) {
+    sup.begin_configuring();
+    robot::ConfigPusher pusher(d, robot::ConfigPusher::Options{});
+    std::fprintf(stderr, "%s: configuring %zu firmware keys\n", kName, pusher.items());
+    bool have_states = false;
+    while (!rt::process_stop_flag().requested() && !pusher.done() && !pusher.failed()) {
+      waiter->wait_for_ns(5'000'000);
+      const std::int64_t now = rt::now_ns();
+      if (states_sub->take_latest(states) > 0) {
+        have_states = true;
+        if (sup.on_motor_states(states, now, out)) publish_out(now);
+        publish_status(now);
+      }
+      cmds_sub->take_latest(cmds);  // the controller may already run: its commands wait for `running`
+      if (!have_states) continue;   // the transport is not up yet: it could not proxy the requests
+      interfaces::DiagnosticReply reply;
+      while (diag_sub->take(reply)) {
+        pusher.on_reply(reply.motor_id, static_cast<std::uint32_t>(reply.seq), reply.text_view(),
+                        reply.ok != 0, now);
+      }
+      if (auto req = pusher.poll(now)) {
+        diag_pub->publish_with([&](interfaces::DiagnosticRequest& r) {
+          r.motor_id = req->motor_id;
+          r.seq = req->seq;
+          r.publish_time_ns = rt::now_ns();
+          r.timeout_s = 0.25;
+          (void)interfaces::set_request_text(r, req->text);
+        });
+      }
+    }
+    if (pusher.failed())
+      std::fprintf(stderr, "%s: configuration failed: %s\n", kName, pusher.error().c_str());
+    else if (pusher.done())
+      std::fprintf(stderr, "%s: %zu firmware keys written and read back\n", kName, pusher.items());
+    sup.configuration_finished(pusher.done(), pusher.failed_motor(), rt::now_ns());
+  }
+
+  // ---- activate
+  auto cfg = config::rt_config_for(d, kName);
+  const rt::RtSetupReport rep = rt::setup_realtime(*cfg);
+  if (!rep.ok) {
+    std::fprintf(stderr, "%s\n", rep.message.c_str());
+    return 1;
+  }
+  if (!rep.message.empty()) std::fprintf(stderr, "%s\n", rep.message.c_str());
+  rt::SystemdNotifier notifier;
+  notifier.ready();
+  std::fprintf(stderr, "%s: running (robot %s, %s, heartbeat timeout %u cycles, safe action %s)\n", kName,
+               d.robot.c_str(), rep.realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback",
+               sup.heartbeat_timeout_cycles(),
+               d.supervisor.safe_action == interfaces::SafeAction::kDamp ? "damp" : "stop");
+
+  // ---- loop. The deadline: MotorStates missing for 20 cycles means the transport is gone.
+  rt::DataTriggeredLoop loop(20 * period_ns, period_ns);
+  robot::LoopFigures fig;
+  fig.period_ns = period_ns;
+  fig.realtime = rep.realtime;
+  rt::LatencyHistogram wake;  // states publish → supervisor wake
+  std::int64_t next_stats_ns = rt::now_ns();
+  auto stats_tick = [&](std::int64_t now) {
+    if (now < next_stats_ns) return;
+    next_stats_ns = now + 100'000'000;
+    const auto& c = loop.counters();
+    fig.cycles = c.cycles;
+    fig.overruns = c.overruns;
+    fig.deadline_misses = c.deadline_misses;
+    fig.dropped_samples = states_sub->sequence_gaps();
+    stats_pub->publish_with([&](interfaces::LoopStats& s) {
+      robot::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
+      s.seq = ++stats_seq;
+    });
+    notifier.kick_if_due(now);
+  };
+#if FOCRT_APP_ALLOC_GUARD
+  rt::AllocationGuard guard;
+#endif
+  loop.run(
+      *waiter,
+      [&](const rt::DataCycleInfo& info) {
+        const std::int64_t now = info.wake_ns;
+        if (hb_sub->take_latest(hb) > 0) sup.on_heartbeat(hb, now);
+        bool new_states = false;
+        if (states_sub->take_latest(states) > 0) {
+          new_states = true;
+          wake.record(now - states.publish_time_ns);
+          if (sup.on_motor_states(states, now, out)) publish_out(rt::now_ns());
+        }
+        if (cmds_sub->take_latest(cmds) > 0) {
+          if (sup.on_joint_commands(cmds, now, out)) publish_out(rt::now_ns());
+        }
+        if (new_states) publish_status(rt::now_ns());
+        stats_tick(now);
+      },
+      [&](const rt::DataCycleInfo& info) {
+        if (sup.on_states_timeout(info.wake_ns, out)) publish_out(rt::now_ns());
+        publish_status(rt::now_ns());
+        stats_tick(info.wake_ns);
+      });
+
+  // ---- deactivate: every motor stopped.
+  const std::int64_t now = rt::now_ns();
+  sup.shutdown(now, out);
+  publish_out(now);
+  publish_status(now);
+  long long allocations = -1;
+#if FOCRT_APP_ALLOC_GUARD
+  allocations = static_cast<long long>(guard.allocations());
+#endif
+  notifier.stopping();
+  const auto& c = loop.counters();
+  fig.cycles = c.cycles;
+  fig.overruns = c.overruns;
+  fig.deadline_misses = c.deadline_misses;
+  fig.dropped_samples = states_sub->sequence_gaps();
+  robot::print_exit_line(stderr, kName, fig, allocations);
+  return 0;
+}

@@ -1,0 +1,31 @@
+# libs/robot: the host-side robot logic behind focrt-impedance, focrt-supervisor and `focrt launch`:
+# two-link leg kinematics and gravity, joint-space and Cartesian impedance controllers, the supervisor's
+# state machine and command vetting, and the launcher's process supervision. Eigen fixed-size only.
+find_package(Eigen3 REQUIRED NO_MODULE)
+add_library(focrt_robot STATIC
+  src/impedance.cpp
+  src/supervisor.cpp
+  src/launcher.cpp
+  src/stack_probe.cpp)
+add_library(focrt::robot ALIAS focrt_robot)
+target_include_directories(focrt_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(focrt_robot PUBLIC cxx_std_20)
+target_link_libraries(focrt_robot PUBLIC Eigen3::Eigen focrt::config focrt::interfaces focrt::rt focrt::ipc)
+# The freestanding headers it uses (thermal model, motor presets, the firmware's config defaults) without
+# their MCU compile options (-fno-rtti): iceoryx's WaitSet needs RTTI.
+foreach(lib focrt_foc focrt_motor focrt_fw_app)
+  target_include_directories(focrt_robot SYSTEM PUBLIC $<TARGET_PROPERTY:${lib},INTERFACE_INCLUDE_DIRECTORIES>)
+endforeach()
+
+# The RT apps count their loop's heap allocations after activation and report them at exit (the integration
+# tests assert zero). The counting allocator (rt/ focrt_alloc_guard) replaces malloc; packagers who do not
+# want it in a shipped binary configure with -DFOCRT_APP_ALLOC_GUARD=OFF (the exit line then says -1).
+option(FOCRT_APP_ALLOC_GUARD "Link the counting allocation guard into the RT apps" ON)
+function(focrt_app_alloc_guard target)
+  if(FOCRT_APP_ALLOC_GUARD)
+    target_link_libraries(${target} PRIVATE focrt::alloc_guard)
+    target_compile_definitions(${target} PRIVATE FOCRT_APP_ALLOC_GUARD=1)
+  else()
+    target_compile_definitions(${target} PRIVATE FOCRT_APP_ALLOC_GUARD=0)
+  endif()
+endfunction()

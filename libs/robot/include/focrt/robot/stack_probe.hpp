@@ -1,0 +1,69 @@
+// StackProbe: watches a running stack from outside (the `focrt launch --demo` status line and summary, the
+// `./dev bench` stack figures, `focrt status`). It subscribes MotorStates, MotorCommands, SupervisorStatus
+// and every process's LoopStats with deep queues and, from the messages' own timestamps, measures
+//   end-to-end latency = MotorCommands.publish_time_ns − MotorStates.publish_time_ns of the states sample the
+//                        commands answer (source_seq), for vetted commands (supervisor running): the moment
+//                        the vetted command becomes visible to the transport, minus the moment the states
+//                        were;
+//   cycle rate         = MotorStates samples per second;
+//   foot tracking      = |foot(q) − xref(sample_time)| for a Cartesian leg, after the start-up move and
+//                        kTrackingSettleS of settling (impedance.hpp: the reference is a function of time).
+// Needs the process's iceoryx runtime (ipc::init_runtime) first. poll() is cheap but not RT (it is called
+// from the launcher's 20 Hz loop); the queues hold 256 samples, so poll at least every 200 ms at 1 kHz.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "focrt/config/deployment.hpp"
+#include "focrt/interfaces/messages.hpp"
+#include "focrt/rt/latency_histogram.hpp"
+#include "focrt/rt/status.hpp"
+
+namespace focrt::robot {
+
+inline constexpr double kTrackingSettleS = 1.0;
+
+struct ProbeSummary {
+  std::uint64_t states = 0;       // MotorStates samples seen
+  std::uint64_t states_gaps = 0;  // samples lost on the probe's queue (seq gaps)
+  std::uint64_t vetted = 0;       // vetted MotorCommands matched to their states
+  double cycle_rate_hz = 0.0;     // over the whole run
+  rt::LatencyHistogram e2e;       // end-to-end latency (see above)
+  std::uint64_t tracking_samples = 0;
+  double tracking_rms_m = 0.0;
+  double tracking_max_m = 0.0;
+  interfaces::SupervisorStatus supervisor{};
+  bool have_supervisor = false;
+  interfaces::MotorStates last_states{};
+  std::vector<interfaces::LoopStats> loop_stats;  // newest per process (process name inside)
+};
+
+class StackProbe {
+ public:
+  static rt::Result<StackProbe> create(const config::Deployment& d);
+  StackProbe(StackProbe&&) noexcept;
+  StackProbe& operator=(StackProbe&&) noexcept;
+  ~StackProbe();
+
+  void poll();
+  const ProbeSummary& summary() const;
+  // Joint positions of the newest states (joint space), deployment order.
+  std::vector<double> joint_positions() const;
+  // Cycle rate over the last poll interval.
+  double recent_rate_hz() const;
+
+ private:
+  struct Impl;
+  explicit StackProbe(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// "running", "fault", ... and "heartbeat timeout", "motor fault", ...
+const char* supervisor_state_name(interfaces::SupervisorState s);
+const char* fault_reason_name(interfaces::FaultReason r);
+
+}  // namespace focrt::robot
