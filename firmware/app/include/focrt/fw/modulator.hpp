@@ -17,20 +17,18 @@ template <typename T>
 [[nodiscard]] inline PhaseDuties<T> isr_modulate(const foc::AlphaBeta<T>& v, T inv_vbus) {
   const T half_alpha = T(0.5) * v.alpha;
   const T beta_term = foc::kSqrt3Over2<T> * v.beta;
-  T a = v.alpha;
-  T b = -half_alpha + beta_term;
-  T c = -half_alpha - beta_term;
+  const T a = v.alpha;
+  const T b = -half_alpha + beta_term;
+  const T c = -half_alpha - beta_term;
   const T hi = control::max_of(a, control::max_of(b, c));
   const T lo = control::min_of(a, control::min_of(b, c));
-  T scale = inv_vbus;
+  // |x − mid| ≤ (hi − lo)/2, so with the span scaled to ≤ 1 every duty lies in [0, 1]; the factor just
+  // below 1 keeps the last-ulp rounding inside too, so no per-phase clamp is needed.
+  T scale = inv_vbus * T(0.9999995);
   const T span = (hi - lo) * inv_vbus;  // line-line demand as a fraction of the bus; the hexagon is ≤ 1
-  if (span > T(1)) scale = inv_vbus / span;
+  if (span > T(1)) scale = scale / span;
   const T mid = T(0.5) * (hi + lo);
-  a = T(0.5) + (a - mid) * scale;
-  b = T(0.5) + (b - mid) * scale;
-  c = T(0.5) + (c - mid) * scale;
-  return {control::clamp_to(a, T(0), T(1)), control::clamp_to(b, T(0), T(1)),
-          control::clamp_to(c, T(0), T(1))};
+  return {T(0.5) + (a - mid) * scale, T(0.5) + (b - mid) * scale, T(0.5) + (c - mid) * scale};
 }
 
 }  // namespace focrt::fw

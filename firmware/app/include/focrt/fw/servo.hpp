@@ -287,6 +287,7 @@ class Servo {
         law_.reset();
       }
       target_position_rev_ = cmd.position_rev;
+      target_position_finite_ = std::isfinite(cmd.position_rev);
       target_velocity_rev_s_ = std::isfinite(cmd.velocity_rev_s) ? cmd.velocity_rev_s : T(0);
       limits_.max_velocity_rev_s =
           std::isnan(cmd.velocity_limit_rev_s) ? d.default_velocity_limit_rev_s : cmd.velocity_limit_rev_s;
@@ -305,7 +306,7 @@ class Servo {
     const T current_torque_limit = current_limit_A_ * d.kt_Nm_A;
     control::PositionGains<T> g = d.position_gains;
     if (mode_ == Mode::kPosition) {
-      if (std::isfinite(target_position_rev_)) target_position_rev_ += target_velocity_rev_s_ * d.ts_s;
+      if (target_position_finite_) target_position_rev_ += target_velocity_rev_s_ * d.ts_s;
       const auto& sp = traj_.isr_update(target_position_rev_, target_velocity_rev_s_, limits_, d.ts_s);
       in.position_cmd_rev = sp.position_rev;
       in.velocity_cmd_rev_s = sp.velocity_rev_s;
@@ -468,6 +469,7 @@ class Servo {
   T position_rev_ = T(0);
   T velocity_rev_s_ = T(0);
   T target_position_rev_ = T(0);
+  bool target_position_finite_ = false;
   T target_velocity_rev_s_ = T(0);
   T current_limit_A_ = T(0);
   T torque_cmd_Nm_ = T(0);

@@ -39,23 +39,26 @@ class TrajectoryLimiter {
   // RT: one step of dt seconds. target_position_rev may be NaN (velocity only).
   const TrajectorySetpoint<T>& isr_update(T target_position_rev, T target_velocity_rev_s,
                                           const TrajectoryLimits<T>& lim, T dt_s) {
-    const T a_max = lim.max_acceleration_rev_s2;
-    const T v_max = lim.max_velocity_rev_s;
+    if (!(lim.max_acceleration_rev_s2 == c_.a_max && lim.max_velocity_rev_s == c_.v_max && dt_s == c_.dt)) {
+      refresh(lim, dt_s);
+    }
+    const T a_max = c_.a_max;
+    const T v_max = c_.v_max;
     const T v_target = max_of(-v_max, min_of(v_max, target_velocity_rev_s));
     const T v_prev = sp_.velocity_rev_s;
 
     if (std::isnan(target_position_rev)) {
       // Velocity mode: ramp velocity, integrate position.
-      const T dv = limit_step(v_target - v_prev, a_max * dt_s);
+      const T dv = limit_step(v_target - v_prev, c_.a_step);
       const T v_new = v_prev + dv;
       sp_.position_rev += T(0.5) * (v_prev + v_new) * dt_s;
       sp_.velocity_rev_s = v_new;
-      sp_.acceleration_rev_s2 = dv / dt_s;
+      sp_.acceleration_rev_s2 = dv * c_.inv_dt;
       sp_.complete = (v_new == v_target);
       return sp_;
     }
 
-    if (!std::isfinite(a_max) && !std::isfinite(v_max)) {
+    if (c_.unlimited) {
       sp_.position_rev = target_position_rev;
       sp_.velocity_rev_s = target_velocity_rev_s;
       sp_.acceleration_rev_s2 = T(0);
@@ -66,15 +69,14 @@ class TrajectoryLimiter {
     // Work relative to the target, which moves at v_target: e = target - setpoint.
     const T e = target_position_rev - sp_.position_rev;
     const T ev = v_target - v_prev;  // relative velocity of target w.r.t. setpoint
-    const T a_step = a_max * dt_s;
+    const T a_step = c_.a_step;
     // Locked on when following the target for this step stays inside the limits (the target advanced by
     // v_target·dt since the last step when the setpoint was on it).
-    const T capture =
-        max_of(capture_distance(a_max, v_max, dt_s),
-               T(16) * std::numeric_limits<T>::epsilon() * (T(1) + std::fabs(target_position_rev)));
+    const T capture = max_of(
+        c_.capture, T(16) * std::numeric_limits<T>::epsilon() * (T(1) + std::fabs(target_position_rev)));
     if (std::fabs(e - v_target * dt_s) <= capture && std::fabs(ev) <= a_step) {
       // Locked on: follow the target exactly.
-      sp_.acceleration_rev_s2 = (v_target - v_prev) / dt_s;
+      sp_.acceleration_rev_s2 = (v_target - v_prev) * c_.inv_dt;
       sp_.position_rev = target_position_rev;
       sp_.velocity_rev_s = v_target;
       sp_.complete = true;
@@ -84,8 +86,8 @@ class TrajectoryLimiter {
     // with its velocity, less half a step so the discrete braking does not overshoot. e_rel is the error
     // left after this step if the setpoint moved with the target.
     const T e_rel = e - v_target * dt_s;
-    T v_rel_des = std::fabs(e_rel) / dt_s;
-    if (std::isfinite(a_max)) {
+    T v_rel_des = std::fabs(e_rel) * c_.inv_dt;
+    if (c_.a_finite) {
       const T s = max_of(T(0), std::fabs(e_rel) - T(0.5) * std::fabs(ev) * dt_s);
       v_rel_des = min_of(v_rel_des, std::sqrt(T(2) * a_max * s));
     }
@@ -97,7 +99,7 @@ class TrajectoryLimiter {
     const T v_new = v_prev + dv;
     sp_.position_rev += T(0.5) * (v_prev + v_new) * dt_s;
     sp_.velocity_rev_s = v_new;
-    sp_.acceleration_rev_s2 = dv / dt_s;
+    sp_.acceleration_rev_s2 = dv * c_.inv_dt;
     sp_.complete = false;
     return sp_;
   }
@@ -111,7 +113,30 @@ class TrajectoryLimiter {
     return d;
   }
 
+  // Values that depend only on the limits and the period, recomputed when those change.
+  struct Cache {
+    T a_max = std::numeric_limits<T>::quiet_NaN();  // NaN never compares equal: the first call refreshes
+    T v_max = std::numeric_limits<T>::quiet_NaN();
+    T dt = T(0);
+    T a_step = T(0);
+    T capture = T(0);
+    T inv_dt = T(0);
+    bool a_finite = false;
+    bool unlimited = false;
+  };
+  void refresh(const TrajectoryLimits<T>& lim, T dt_s) {
+    c_.a_max = lim.max_acceleration_rev_s2;
+    c_.v_max = lim.max_velocity_rev_s;
+    c_.dt = dt_s;
+    c_.a_step = c_.a_max * dt_s;
+    c_.capture = capture_distance(c_.a_max, c_.v_max, dt_s);
+    c_.inv_dt = T(1) / dt_s;
+    c_.a_finite = std::isfinite(c_.a_max);
+    c_.unlimited = !c_.a_finite && !std::isfinite(c_.v_max);
+  }
+
   TrajectorySetpoint<T> sp_{};
+  Cache c_{};
 };
 
 }  // namespace focrt::control
