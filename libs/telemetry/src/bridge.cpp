@@ -1,5 +1,6 @@
 #include "focrt/telemetry/bridge.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 
@@ -14,14 +15,17 @@ bool RateLimiter::admit(std::int64_t t_ns) noexcept {
   if (period_ns_ <= 0) return false;
   if (!started_) {
     started_ = true;
-    next_due_ns_ = t_ns + period_ns_;
-    return true;
+    last_ns_ = t_ns;
+    credit_ns_ = 0;
+    return true;  // the first sample opens the stream
   }
-  if (t_ns <= next_due_ns_ - period_ns_ / 10) return false;
-  next_due_ns_ += period_ns_;
-  // After a gap (no input for more than a period) restart the schedule from this sample instead of
-  // letting a burst through to "catch up".
-  if (t_ns - next_due_ns_ > period_ns_) next_due_ns_ = t_ns + period_ns_;
+  // A credit (token bucket measured in ns): time since the previous sample accrues, one admitted sample
+  // costs a period. Capped at 1.5 periods, so an idle gap buys at most one extra sample.
+  credit_ns_ += std::max<std::int64_t>(0, t_ns - last_ns_);
+  last_ns_ = t_ns;
+  credit_ns_ = std::min(credit_ns_, period_ns_ + period_ns_ / 2);
+  if (credit_ns_ < period_ns_ / 2) return false;
+  credit_ns_ -= period_ns_;
   return true;
 }
 
@@ -152,7 +156,9 @@ void Bridge::on_motor_commands(const interfaces::MotorCommands& s, std::int64_t 
     ++b.counters.motor_commands.rejected;
     return;
   }
-  if (!b.mc_rate.admit(s.publish_time_ns)) {
+  // Rate by the cycle the command belongs to, not by when it was published: publish times bunch up
+  // when a process catches up, cycle times do not.
+  if (!b.mc_rate.admit(s.source_sample_time_ns)) {
     ++b.counters.motor_commands.decimated;
     return;
   }
@@ -166,7 +172,7 @@ void Bridge::on_joint_commands(const interfaces::JointCommands& s, std::int64_t 
     ++b.counters.joint_commands.rejected;
     return;
   }
-  if (!b.jc_rate.admit(s.publish_time_ns)) {
+  if (!b.jc_rate.admit(s.source_sample_time_ns)) {
     ++b.counters.joint_commands.decimated;
     return;
   }

@@ -20,10 +20,10 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Histogram {
-  std::vector<double> centers_us;
+  std::vector<double> lo_us, hi_us;  // bin edges
   std::vector<std::uint64_t> counts;
-  double width_us = 1.0;
   double p50_us = 0.0, p99_us = 0.0, max_us = 0.0;
+  double x_lo_us = 0.1, x_hi_us = 1.0;
   std::size_t n = 0;
 };
 
@@ -34,8 +34,9 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
-// 60 bins up to the 99.9th percentile (so one outlier does not squash the plot); larger values land in
-// the last bin, and the title reports the true max.
+// Log-spaced bins (8 per decade) from just below the smallest to just above the largest value: latencies
+// span microseconds to milliseconds, and a linear axis hides either the body or the tail. Values <= 0
+// (clock granularity) count in the first bin.
 Histogram histogram(const std::vector<double>& values_us) {
   Histogram h;
   h.n = values_us.size();
@@ -43,16 +44,26 @@ Histogram histogram(const std::vector<double>& values_us) {
   h.p50_us = percentile(values_us, 0.50);
   h.p99_us = percentile(values_us, 0.99);
   h.max_us = *std::max_element(values_us.begin(), values_us.end());
-  const double lo = std::min(0.0, *std::min_element(values_us.begin(), values_us.end()));
-  const double hi = std::max(percentile(values_us, 0.999), lo + 1.0);
-  constexpr int kBins = 60;
-  h.width_us = (hi - lo) / kBins;
-  h.counts.assign(kBins, 0);
-  for (int i = 0; i < kBins; ++i) h.centers_us.push_back(lo + (i + 0.5) * h.width_us);
+  double min_pos = h.max_us > 0.0 ? h.max_us : 1.0;
   for (double v : values_us) {
-    const int b = std::clamp(static_cast<int>((v - lo) / h.width_us), 0, kBins - 1);
-    ++h.counts[static_cast<std::size_t>(b)];
+    if (v > 0.0) min_pos = std::min(min_pos, v);
   }
+  constexpr double kPerDecade = 8.0;
+  const double first = std::floor(std::log10(min_pos) * kPerDecade) / kPerDecade;
+  const double last = std::ceil(std::log10(std::max(h.max_us, min_pos * 1.0001)) * kPerDecade) / kPerDecade;
+  const int bins = std::max(1, static_cast<int>(std::lround((last - first) * kPerDecade)));
+  for (int i = 0; i < bins; ++i) {
+    h.lo_us.push_back(std::pow(10.0, first + i / kPerDecade));
+    h.hi_us.push_back(std::pow(10.0, first + (i + 1) / kPerDecade));
+  }
+  h.counts.assign(static_cast<std::size_t>(bins), 0);
+  for (double v : values_us) {
+    int b = 0;
+    if (v > 0.0) b = static_cast<int>(std::floor((std::log10(v) - first) * kPerDecade));
+    ++h.counts[static_cast<std::size_t>(std::clamp(b, 0, bins - 1))];
+  }
+  h.x_lo_us = h.lo_us.front();
+  h.x_hi_us = h.hi_us.back();
   return h;
 }
 
@@ -74,9 +85,11 @@ std::string gp_string(const std::string& s) {  // a gnuplot double-quoted string
 std::string terminal(const PlotOptions& o, int w, int h) {
   std::ostringstream s;
   if (o.format == "svg") {
-    s << "set terminal svg size " << w << "," << h << " dynamic font 'Sans,11' background '#ffffff'\n";
+    s << "set terminal svg size " << w << "," << h
+      << " dynamic noenhanced font 'Sans,11' background '#ffffff'\n";
   } else {
-    s << "set terminal pngcairo size " << w << "," << h << " font 'Sans,10' background '#ffffff'\n";
+    s << "set terminal pngcairo size " << w << "," << h
+      << " noenhanced font 'Sans,10' background '#ffffff'\n";
   }
   return s.str();
 }
@@ -178,8 +191,8 @@ int run_plot(const PlotOptions& opt, std::vector<std::string>* written) {
   for (const auto& [id, name] : joint_of) {
     const std::string f = gp_string((tmp / ("ms_" + std::to_string(id) + ".dat")).string());
     gp << "set title " << panel_title(id) << "\n";
-    gp << "plot " << f << " using 1:3 with lines lw 2 lc rgb '#2ca02c' title 'i_q', " << f
-       << " using 1:4 with lines lw 1.5 lc rgb '#9467bd' title 'i_d'\n";
+    gp << "plot " << f << " using 1:3 with lines lw 2 lc rgb '#2ca02c' title 'iq (torque-producing)', " << f
+       << " using 1:4 with lines lw 1.5 lc rgb '#9467bd' title 'id'\n";
   }
   gp << "unset multiplot\n";
 
@@ -211,25 +224,30 @@ int run_plot(const PlotOptions& opt, std::vector<std::string>* written) {
      << gp_string(latency_out) << "\n";
   gp << "set multiplot layout " << panels.size() << ",1 title " << gp_string("Latency — " + robot)
      << " font ',13'\n";
-  gp << "set xlabel 'latency [us]'\nset ylabel 'samples'\nset style fill solid 0.6 border -1\nset key off\n";
+  gp << "set xlabel 'latency [us] (log scale)'\nset ylabel 'samples'\nset logscale x\n";
+  gp << "set style fill solid 0.6 border -1\nset key off\n";
   for (auto& p : panels) {
     std::ofstream f(tmp / p.file);
-    for (std::size_t i = 0; i < p.h.counts.size(); ++i)
-      f << p.h.centers_us[i] << ' ' << p.h.counts[i] << '\n';
+    for (std::size_t i = 0; i < p.h.counts.size(); ++i) {
+      const double c = static_cast<double>(p.h.counts[i]);
+      f << std::sqrt(p.h.lo_us[i] * p.h.hi_us[i]) << ' ' << c << ' ' << p.h.lo_us[i] << ' ' << p.h.hi_us[i]
+        << " 0 " << c << '\n';
+    }
     f.close();
     char stats[200];
     std::snprintf(stats, sizeof stats, "  (n = %zu, p50 %.1f us, p99 %.1f us, max %.1f us)", p.h.n,
                   p.h.p50_us, p.h.p99_us, p.h.max_us);
     gp << "set title " << gp_string(p.title + stats) << "\n";
-    gp << "set boxwidth " << p.h.width_us * 0.9 << "\n";
     if (p.h.n == 0) {
-      gp << "set label 1 'no samples' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset "
-            "label 1\n";
+      gp << "unset logscale x\nset label 1 'no samples' at graph 0.5, graph 0.5 center\n"
+         << "plot [0:1] [0:1] NaN notitle\nunset label 1\nset logscale x\n";
     } else {
-      gp << "plot " << gp_string((tmp / p.file).string()) << " using 1:2 with boxes lc rgb '#ff7f0e'\n";
+      gp << "set xrange [" << p.h.x_lo_us << ":" << p.h.x_hi_us << "]\nset yrange [0:*]\n";
+      gp << "plot " << gp_string((tmp / p.file).string())
+         << " using 1:2:3:4:5:6 with boxxyerrorbars lc rgb '#ff7f0e' fs solid 0.6 border lc rgb '#000000'\n";
     }
   }
-  gp << "unset multiplot\n";
+  gp << "unset multiplot\nunset logscale x\nset autoscale x\n";
 
   const fs::path script = tmp / "plot.gp";
   {

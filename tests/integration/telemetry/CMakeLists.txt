@@ -31,3 +31,12 @@ if(TARGET focrt-telemetry)
     FOCRT_SHM_PUBLISHER="$<TARGET_FILE:shm_motor_states_publisher>")
   add_dependencies(test_telemetry_process focrt-telemetry telemetry_subscriber shm_motor_states_publisher)
 endif()
+
+# focrt record (its own process) then focrt plot.
+if(TARGET focrt-record)
+  focrt_add_gtest(NAME test_telemetry_record_plot LABEL integration RUN_SERIAL TIMEOUT 120
+    SOURCES test_telemetry_record_plot.cpp
+    LIBS focrt::telemetry)
+  target_compile_definitions(test_telemetry_record_plot PRIVATE FOCRT_RECORD_BINARY="$<TARGET_FILE:focrt-record>")
+  add_dependencies(test_telemetry_record_plot focrt-record)
+endif()

@@ -33,6 +33,24 @@ TEST(RateLimiter, StreamAtTheConfiguredRatePassesWholeDespiteJitter) {
   EXPECT_EQ(admitted, 1000);
 }
 
+TEST(RateLimiter, LateFirstSampleCostsAtMostOneLaterSample) {
+  ft::RateLimiter r(1000.0);
+  int admitted = r.admit(900'000) ? 1 : 0;  // the first sample arrives 900 us late
+  for (int k = 1; k < 1000; ++k) {
+    const std::int64_t jitter = (k % 2 == 0 ? -1 : 1) * 240'000;  // then ±240 us around the grid
+    admitted += r.admit(k * kMs + jitter) ? 1 : 0;
+  }
+  EXPECT_GE(admitted, 999);
+}
+
+TEST(RateLimiter, StreamAtTwiceTheRateIsHalved) {
+  ft::RateLimiter r(500.0);
+  int admitted = 0;
+  for (int k = 0; k < 1000; ++k) admitted += r.admit(k * kMs) ? 1 : 0;
+  EXPECT_GE(admitted, 500);
+  EXPECT_LE(admitted, 501);
+}
+
 TEST(RateLimiter, FasterStreamIsThinnedToTheConfiguredAverageRate) {
   ft::RateLimiter r(300.0);
   int admitted = 0;
@@ -57,15 +75,16 @@ TEST(Bridge, MotorStatesAreDecimatedToTheConfiguredRate) {
   fi::MotorStates s;
   s.motor_count = 1;
   s.motors[0].id = 1;
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < 10000; ++k) {  // 10 s at 1 kHz
     s.seq = static_cast<std::uint64_t>(k);
     s.sample_time_ns = k * kMs;
     b->on_motor_states(s, k * kMs);
   }
   const auto& ms = b->counters().motor_states;
-  EXPECT_EQ(ms.received, 1000u);
-  EXPECT_EQ(ms.published, 100u);
-  EXPECT_EQ(ms.decimated, 900u);
+  EXPECT_EQ(ms.received, 10000u);
+  EXPECT_GE(ms.published, 1000u);  // 100 Hz for 10 s, +1 for the sample that opens the schedule
+  EXPECT_LE(ms.published, 1001u);
+  EXPECT_EQ(ms.decimated, ms.received - ms.published);
   EXPECT_EQ(b->counters().joint_states.published, 0u);  // rate 0 = off
 }
 

@@ -19,10 +19,10 @@ struct Expected {
   bool xcdr1_only;
 };
 constexpr Expected kDocumented[] = {
-    {ft::TopicKind::kMotorStates, true, false, 100, false},
-    {ft::TopicKind::kJointState, true, false, 100, true},
-    {ft::TopicKind::kMotorCommands, true, false, 100, false},
-    {ft::TopicKind::kJointCommands, true, false, 100, false},
+    {ft::TopicKind::kMotorStates, true, false, 1000, false},
+    {ft::TopicKind::kJointState, true, false, 1000, true},
+    {ft::TopicKind::kMotorCommands, true, false, 1000, false},
+    {ft::TopicKind::kJointCommands, true, false, 1000, false},
     {ft::TopicKind::kSupervisorStatus, true, true, 1, false},
     {ft::TopicKind::kFaultEvent, true, true, 1, false},
     {ft::TopicKind::kLoopStats, false, false, 1, false},

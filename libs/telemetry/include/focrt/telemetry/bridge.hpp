@@ -22,10 +22,11 @@
 
 namespace focrt::telemetry {
 
-// Admits samples at most at `rate_hz` by their own timestamps. 0 = admit nothing (topic off). A sample
-// up to 10 % of a period early still counts as on time, so a stream at exactly the configured rate passes
-// whole despite jitter; a stream faster than the rate is thinned evenly (the due time advances by whole
-// periods, so the average output rate is the configured one).
+// Admits samples at most at `rate_hz` by their own timestamps. 0 = admit nothing (topic off). A credit
+// accrues with the time between samples and each admitted sample spends one period, so the output never
+// averages above the rate; a sample is admitted once half a period of credit is there, so a stream at the
+// configured rate passes whole with jitter up to a quarter period either way (250 us at 1 kHz), a late
+// first sample costs at most one sample, and a faster stream is thinned evenly.
 class RateLimiter {
  public:
   RateLimiter() noexcept = default;
@@ -35,7 +36,8 @@ class RateLimiter {
 
  private:
   std::int64_t period_ns_ = 0;
-  std::int64_t next_due_ns_ = 0;
+  std::int64_t last_ns_ = 0;
+  std::int64_t credit_ns_ = 0;
   bool started_ = false;
 };
 

@@ -37,7 +37,7 @@ struct QosSpec {
 
 // Defaults per topic. `state_depth` is the deployment's keep-last depth for the per-cycle topics
 // (motor states, commands, joint states).
-inline constexpr std::int32_t kDefaultStateDepth = 100;  // 100 ms of 1 kHz samples
+inline constexpr std::int32_t kDefaultStateDepth = 1000;  // 1 s of 1 kHz samples
 [[nodiscard]] QosSpec qos_for(TopicKind kind, std::int32_t state_depth = kDefaultStateDepth);
 
 struct QosDeleter {
