@@ -56,6 +56,8 @@ class Published {
     __atomic_signal_fence(__ATOMIC_SEQ_CST);
     __atomic_store_n(&seq_, seq_ + 1, __ATOMIC_RELEASE);
   }
+  // RT: the value itself, for an ISR that keeps its state in it (update only between begin and end).
+  X& isr_value() { return value_; }
   // RT: publish a whole value.
   void isr_publish(const X& x) {
     isr_begin() = x;

@@ -48,6 +48,8 @@ class Servo {
   };
 
   explicit Servo(H& hal) : hal_(hal) { (void)configure(ServoConfig<T>{}); }
+  Servo(const Servo&) = delete;  // s_ refers into this object's own status buffer
+  Servo& operator=(const Servo&) = delete;
 
   // Not RT. Validates, derives, and hands the derived values to the ISR; false leaves everything unchanged.
   [[nodiscard]] bool configure(const ServoConfig<T>& cfg) {
@@ -102,7 +104,8 @@ class Servo {
 
   // RT: one PWM period.
   void isr_step() {
-    ++isr_count_;
+    status_buf_.isr_begin();
+    ++s_.isr_count;
     if (derived_buf_.isr_swap()) apply_derived();
     poll_buf_.isr_swap();
     const bool new_command = cmd_buf_.isr_swap();
@@ -132,9 +135,9 @@ class Servo {
     }
     encoder_ok = encoder_ok && pll_started_;
     const T sign = d.invert ? T(-1) : T(1);
-    position_rev_ = sign * pll_.position_rev();
-    velocity_rev_s_ = sign * pll_.velocity_rev_s();
-    const T omega_e = velocity_rev_s_ * d.rev_s_to_rad_s_e;
+    s_.position_rev = sign * pll_.position_rev();
+    s_.velocity_rev_s = sign * pll_.velocity_rev_s();
+    const T omega_e = s_.velocity_rev_s * d.rev_s_to_rad_s_e;
 
     // Currents in the firmware's phase frame (invert swaps b and c).
     const T ia = adc.i_a_A;
@@ -142,21 +145,21 @@ class Servo {
     const T ic = d.invert ? adc.i_b_A : adc.i_c_A;
     sc_ = foc::fast_sin_cos(theta_e_rad_);
     i_meas_ = foc::park(foc::clarke(ia, ib), sc_.sin, sc_.cos);
-    vbus_V_ = adc.vbus_V;
+    s_.vbus_V = adc.vbus_V;
 
     if (new_command) handle_command(cmd_buf_.isr_current(), d);
 
     // Safety, whenever the gates may be on. Order = seed §14 hierarchy.
-    if (is_active(mode_)) {
+    if (is_active(s_.mode)) {
       Fault f = Fault::kNone;
       // Each phase compared on its own so a NaN sample trips too (the comparator model).
       if (!(std::fabs(ia) <= d.trip_A && std::fabs(ib) <= d.trip_A && std::fabs(ic) <= d.trip_A)) {
         f = Fault::kMotorDriver;
       } else if (adc.temperature_C >= d.fault_temperature_C || po.model_over_temperature) {
         f = Fault::kOverTemperature;
-      } else if (!(vbus_V_ >= d.min_voltage_V)) {
+      } else if (!(s_.vbus_V >= d.min_voltage_V)) {
         f = Fault::kUnderVoltage;
-      } else if (vbus_V_ > d.max_voltage_V) {
+      } else if (s_.vbus_V > d.max_voltage_V) {
         f = Fault::kOverVoltage;
       } else if (!encoder_ok) {
         f = Fault::kEncoder;
@@ -171,10 +174,10 @@ class Servo {
     }
 
     // Watchdog: commands stopped arriving.
-    if (watchdog_periods_ != 0 && (mode_ == Mode::kCurrent || mode_ == Mode::kVoltageDq ||
-                                   mode_ == Mode::kPosition || mode_ == Mode::kZeroVelocity)) {
-      if (isr_count_ - last_command_isr_ > watchdog_periods_) {
-        mode_ = Mode::kPositionTimeout;
+    if (watchdog_periods_ != 0 && (s_.mode == Mode::kCurrent || s_.mode == Mode::kVoltageDq ||
+                                   s_.mode == Mode::kPosition || s_.mode == Mode::kZeroVelocity)) {
+      if (s_.isr_count - last_command_isr_ > watchdog_periods_) {
+        s_.mode = Mode::kPositionTimeout;
         law_.reset();
       }
     }
@@ -183,14 +186,14 @@ class Servo {
     const T derate = control::min_of(
         po.model_derate,
         foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C));
-    current_limit_A_ = po.current_limit_A * derate;
-    limit_ = derate < T(1) ? Limit::kMotorTemperature : Limit::kNone;
+    s_.current_limit_A = po.current_limit_A * derate;
+    s_.limit = derate < T(1) ? Limit::kMotorTemperature : Limit::kNone;
     i_ref_ = {T(0), T(0)};
     v_out_ = {T(0), T(0)};
-    torque_cmd_Nm_ = T(0);
+    s_.torque_cmd_Nm = T(0);
 
     const ServoCommand<T>& cmd = cmd_buf_.isr_current();
-    switch (mode_) {
+    switch (s_.mode) {
       case Mode::kStopped:
       case Mode::kFault:
         gates_off();
@@ -200,12 +203,12 @@ class Servo {
         hal_.isr_set_gates(Gates::kBrake);
         break;
       case Mode::kVoltageDq: {
-        const T vmax = d.current_loop.max_voltage_ratio * vbus_V_ * foc::kInvSqrt3<T>;
+        const T vmax = d.current_loop.max_voltage_ratio * s_.vbus_V * foc::kInvSqrt3<T>;
         foc::Dq<T> v{cmd.v_d_V, cmd.v_q_V};
         const T mag = foc::magnitude(v);
         if (mag > vmax) {
           v = {v.d * vmax / mag, v.q * vmax / mag};
-          limit_ = Limit::kVoltage;
+          s_.limit = Limit::kVoltage;
         }
         output_voltage(v, omega_e, d);
         break;
@@ -216,7 +219,7 @@ class Servo {
       case Mode::kPosition:
       case Mode::kZeroVelocity:
       case Mode::kPositionTimeout: {
-        if (mode_ == Mode::kPositionTimeout && d.timeout_behaviour == TimeoutBehaviour::kFreewheel) {
+        if (s_.mode == Mode::kPositionTimeout && d.timeout_behaviour == TimeoutBehaviour::kFreewheel) {
           gates_off();
           break;
         }
@@ -252,26 +255,26 @@ class Servo {
   // RT.
   void handle_command(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
     if (cmd.mode == Mode::kStopped) {
-      mode_ = Mode::kStopped;
-      fault_ = Fault::kNone;
+      s_.mode = Mode::kStopped;
+      s_.fault = Fault::kNone;
       watchdog_periods_ = 0;
       return;
     }
     // Fault and position timeout are latched until a stop.
-    if (mode_ == Mode::kFault || mode_ == Mode::kPositionTimeout) return;
-    const Mode prev = mode_;
+    if (s_.mode == Mode::kFault || s_.mode == Mode::kPositionTimeout) return;
+    const Mode prev = s_.mode;
     switch (cmd.mode) {
       case Mode::kBrake:
       case Mode::kVoltageDq:
       case Mode::kCurrent:
       case Mode::kPosition:
       case Mode::kZeroVelocity:
-        mode_ = cmd.mode;
+        s_.mode = cmd.mode;
         break;
       default:
         return;  // not commandable (fault, timeout) or not implemented: ignored
     }
-    last_command_isr_ = isr_count_;
+    last_command_isr_ = s_.isr_count;
     const T timeout_s = cmd.watchdog_timeout_s < T(0) ? d.default_timeout_s : cmd.watchdog_timeout_s;
     watchdog_periods_ =
         std::isfinite(timeout_s) ? std::max<std::uint32_t>(1, std::uint32_t(timeout_s * d.pwm_rate_Hz)) : 0;
@@ -281,9 +284,9 @@ class Servo {
       current_loop_.reset();
       fw_.reset();
     }
-    if (mode_ == Mode::kPosition) {
+    if (s_.mode == Mode::kPosition) {
       if (prev != Mode::kPosition) {
-        traj_.reset(position_rev_, velocity_rev_s_);
+        traj_.reset(s_.position_rev, s_.velocity_rev_s);
         law_.reset();
       }
       target_position_rev_ = cmd.position_rev;
@@ -293,7 +296,7 @@ class Servo {
           std::isnan(cmd.velocity_limit_rev_s) ? d.default_velocity_limit_rev_s : cmd.velocity_limit_rev_s;
       limits_.max_acceleration_rev_s2 =
           std::isnan(cmd.accel_limit_rev_s2) ? d.default_accel_limit_rev_s2 : cmd.accel_limit_rev_s2;
-    } else if (mode_ == Mode::kZeroVelocity && prev != Mode::kZeroVelocity) {
+    } else if (s_.mode == Mode::kZeroVelocity && prev != Mode::kZeroVelocity) {
       law_.reset();
     }
   }
@@ -301,11 +304,11 @@ class Servo {
   // RT: torque from the position / impedance law (damping only in zero-velocity and timeout modes).
   T position_torque(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
     control::PositionInput<T> in;
-    in.position_rev = position_rev_;
-    in.velocity_rev_s = velocity_rev_s_;
-    const T current_torque_limit = current_limit_A_ * d.kt_Nm_A;
+    in.position_rev = s_.position_rev;
+    in.velocity_rev_s = s_.velocity_rev_s;
+    const T current_torque_limit = s_.current_limit_A * d.kt_Nm_A;
     control::PositionGains<T> g = d.position_gains;
-    if (mode_ == Mode::kPosition) {
+    if (s_.mode == Mode::kPosition) {
       if (target_position_finite_) target_position_rev_ += target_velocity_rev_s_ * d.ts_s;
       const auto& sp = traj_.isr_update(target_position_rev_, target_velocity_rev_s_, limits_, d.ts_s);
       in.position_cmd_rev = sp.position_rev;
@@ -317,7 +320,7 @@ class Servo {
                              ? current_torque_limit
                              : control::min_of(std::fabs(cmd.max_torque_Nm), current_torque_limit);
     } else {
-      in.position_cmd_rev = position_rev_;
+      in.position_cmd_rev = s_.position_rev;
       in.velocity_cmd_rev_s = T(0);
       in.kp_scale = T(0);
       in.kd_scale = T(1);
@@ -326,40 +329,40 @@ class Servo {
     }
     const auto out = law_.isr_update(g, in, d.ts_s);
     T torque = out.torque_Nm;
-    if (out.limited) limit_ = Limit::kMaxTorque;
+    if (out.limited) s_.limit = Limit::kMaxTorque;
     // Past the velocity limit, no torque in the direction of motion (braking is still allowed).
-    if (std::fabs(velocity_rev_s_) > d.max_velocity_rev_s && torque * velocity_rev_s_ > T(0)) {
+    if (std::fabs(s_.velocity_rev_s) > d.max_velocity_rev_s && torque * s_.velocity_rev_s > T(0)) {
       torque = T(0);
-      limit_ = Limit::kVelocity;
+      s_.limit = Limit::kVelocity;
     }
-    torque_cmd_Nm_ = torque;
+    s_.torque_cmd_Nm = torque;
     return torque;
   }
 
   // RT: dq references through the limits, then the current loop and the modulator.
   void run_current(T id_cmd, T iq_cmd, T omega_e, const DerivedParams<T>& d) {
-    const T lim = current_limit_A_;
+    const T lim = s_.current_limit_A;
     T id = id_cmd;
     // Flux braking: bus above the threshold → d current that burns the regenerated power in the winding.
-    if (vbus_V_ > d.flux_brake_min_voltage_V) {
-      id -= (vbus_V_ - d.flux_brake_min_voltage_V) * d.inv_flux_brake_resistance_S;
-      limit_ = Limit::kFluxBraking;
+    if (s_.vbus_V > d.flux_brake_min_voltage_V) {
+      id -= (s_.vbus_V - d.flux_brake_min_voltage_V) * d.inv_flux_brake_resistance_S;
+      s_.limit = Limit::kFluxBraking;
     }
     if (d.fw_enable) {
       const auto fw = fw_.isr_update(last_v_mag_V_, last_v_limit_V_, T(0));
       id += fw.id_weakening_A;
-      id_fw_A_ = fw.id_weakening_A;
-      if (fw.active) limit_ = Limit::kFieldWeakening;
+      s_.id_field_weakening_A = fw.id_weakening_A;
+      if (fw.active) s_.limit = Limit::kFieldWeakening;
     } else {
-      id_fw_A_ = T(0);
+      s_.id_field_weakening_A = T(0);
     }
     T id_ref = std::clamp(id, -lim, lim);
     const T iq_lim = std::sqrt(control::max_of(lim * lim - id_ref * id_ref, T(0)));
     T iq_ref = std::clamp(iq_cmd, -iq_lim, iq_lim);
-    if (iq_ref != iq_cmd || id_ref != id) limit_ = Limit::kCurrent;
+    if (iq_ref != iq_cmd || id_ref != id) s_.limit = Limit::kCurrent;
     if (std::isnan(iq_ref) || std::isnan(id_ref)) id_ref = iq_ref = T(0);
     i_ref_ = {id_ref, iq_ref};
-    const auto out = current_loop_.isr_update(i_ref_, i_meas_, omega_e, vbus_V_);
+    const auto out = current_loop_.isr_update(i_ref_, i_meas_, omega_e, s_.vbus_V);
     last_v_mag_V_ = foc::magnitude(out.v_V);
     last_v_limit_V_ = out.v_limit_V;
     output_voltage(out.v_V, omega_e, d);
@@ -374,7 +377,7 @@ class Servo {
     const T cd = T(1) - d2 * (T(0.5) - d2 * (T(1) / T(24)));
     const T s = sc_.sin * cd + sc_.cos * sd;
     const T c = sc_.cos * cd - sc_.sin * sd;
-    const T inv_vbus = vbus_V_ > T(0) ? T(1) / vbus_V_ : T(0);
+    const T inv_vbus = s_.vbus_V > T(0) ? T(1) / s_.vbus_V : T(0);
     const PhaseDuties<T> m = isr_modulate(foc::inverse_park(v, s, c), inv_vbus);
     const PhaseDuties<T> duty{m.a, d.invert ? m.c : m.b, d.invert ? m.b : m.c};
     hal_.isr_set_duties(duty);
@@ -390,43 +393,33 @@ class Servo {
   // RT: latch, and make the bridge safe in this same period.
   void enter_fault(Fault f) {
     gates_off();
-    mode_ = Mode::kFault;
-    fault_ = f;
-    fault_isr_count_ = isr_count_;
+    s_.mode = Mode::kFault;
+    s_.fault = f;
+    s_.fault_isr_count = s_.isr_count;
     watchdog_periods_ = 0;
     current_loop_.reset();
     fw_.reset();
     law_.reset();
   }
 
+  // RT: most of the status is the ISR's own state, kept in the published value itself (s_); the rest is
+  // filled here, then the sequence counter closes the update.
   void publish(const IsrTiming& timing, const AdcSample<T>& adc, const PollOutput& po,
                const DerivedParams<T>& d) {
-    ServoStatus<T>& s = status_buf_.isr_begin();
-    s.mode = mode_;
-    s.fault = fault_;
-    s.limit = limit_;
-    s.gates = static_cast<std::uint8_t>(gates_);
-    s.trajectory_complete = mode_ == Mode::kPosition && traj_.setpoint().complete;
-    s.isr_count = isr_count_;
-    s.fault_isr_count = fault_isr_count_;
-    s.isr_cycles = timing.cycles_used_last;
-    s.position_rev = position_rev_;
-    s.velocity_rev_s = velocity_rev_s_;
-    s.torque_Nm = d.kt_Nm_A * i_meas_.q;
-    s.i_d_A = i_meas_.d;
-    s.i_q_A = i_meas_.q;
-    s.i_d_ref_A = i_ref_.d;
-    s.i_q_ref_A = i_ref_.q;
-    s.v_d_V = v_out_.d;
-    s.v_q_V = v_out_.q;
-    s.vbus_V = vbus_V_;
-    s.temperature_C = adc.temperature_C;
-    s.motor_temperature_estimate_C = po.model_temperature_C;
-    s.current_limit_A = current_limit_A_;
-    s.control_position_rev = traj_.setpoint().position_rev;
-    s.control_velocity_rev_s = traj_.setpoint().velocity_rev_s;
-    s.torque_cmd_Nm = torque_cmd_Nm_;
-    s.id_field_weakening_A = id_fw_A_;
+    s_.gates = static_cast<std::uint8_t>(gates_);
+    s_.trajectory_complete = s_.mode == Mode::kPosition && traj_.setpoint().complete;
+    s_.isr_cycles = timing.cycles_used_last;
+    s_.torque_Nm = d.kt_Nm_A * i_meas_.q;
+    s_.i_d_A = i_meas_.d;
+    s_.i_q_A = i_meas_.q;
+    s_.i_d_ref_A = i_ref_.d;
+    s_.i_q_ref_A = i_ref_.q;
+    s_.v_d_V = v_out_.d;
+    s_.v_q_V = v_out_.q;
+    s_.temperature_C = adc.temperature_C;
+    s_.motor_temperature_estimate_C = po.model_temperature_C;
+    s_.control_position_rev = traj_.setpoint().position_rev;
+    s_.control_velocity_rev_s = traj_.setpoint().velocity_rev_s;
     status_buf_.isr_end();
   }
 
@@ -436,6 +429,8 @@ class Servo {
   DoubleBuffer<ServoCommand<T>> cmd_buf_{};
   DoubleBuffer<PollOutput> poll_buf_{};
   Published<ServoStatus<T>> status_buf_{};
+  // The ISR's state that is also status lives in the published value itself: no copy per step.
+  ServoStatus<T>& s_ = status_buf_.isr_value();
 
   // Main-loop state.
   foc::ThermalModel<T> thermal_{};
@@ -452,12 +447,7 @@ class Servo {
   control::TrajectoryLimits<T> limits_{};
   control::PositionLaw<T> law_{};
   bool pll_started_ = false;
-  Mode mode_ = Mode::kStopped;
-  Fault fault_ = Fault::kNone;
-  Limit limit_ = Limit::kNone;
   Gates gates_ = Gates::kOff;
-  std::uint32_t isr_count_ = 0;
-  std::uint32_t fault_isr_count_ = 0;
   std::uint32_t last_command_isr_ = 0;
   std::uint32_t watchdog_periods_ = 0;
   T theta_e_rad_ = T(0);
@@ -465,15 +455,9 @@ class Servo {
   foc::Dq<T> i_meas_{};
   foc::Dq<T> i_ref_{};
   foc::Dq<T> v_out_{};
-  T vbus_V_ = T(0);
-  T position_rev_ = T(0);
-  T velocity_rev_s_ = T(0);
   T target_position_rev_ = T(0);
   bool target_position_finite_ = false;
   T target_velocity_rev_s_ = T(0);
-  T current_limit_A_ = T(0);
-  T torque_cmd_Nm_ = T(0);
-  T id_fw_A_ = T(0);
   T last_v_mag_V_ = T(0);
   T last_v_limit_V_ = T(1);
 };
