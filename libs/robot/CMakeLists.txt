@@ -6,7 +6,8 @@ add_library(focrt_robot STATIC
   src/impedance.cpp
   src/supervisor.cpp
   src/launcher.cpp
-  src/stack_probe.cpp)
+  src/stack_probe.cpp
+  src/tracking.cpp)
 add_library(focrt::robot ALIAS focrt_robot)
 target_include_directories(focrt_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(focrt_robot PUBLIC cxx_std_20)

@@ -1,0 +1,3 @@
+# focrt: the command-line tool (launch, status, echo, record, plot).
+add_executable(focrt main.cpp)
+target_link_libraries(focrt PRIVATE focrt::robot focrt::ipc focrt::config focrt::rt focrt::telemetry)
