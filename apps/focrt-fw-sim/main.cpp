@@ -192,6 +192,11 @@ int run_lines(Controller& c, const Options& o, std::istream& in) {
     }
     if (!t0_us && l.style == host::LineStyle::kCandump) t0_us = l.time_us;
     const auto reply = c.on_frame(l.frame);
+    if (c.last_result().addressed && !c.last_result().parse.ok()) {
+      std::cerr << "focrt-fw-sim: line " << line_no
+                << ": frame not applied: " << focrt::protocol::to_string(c.last_result().parse.error)
+                << " at byte " << c.last_result().parse.offset << "\n";
+    }
     if (l.style == host::LineStyle::kFdcanusb) std::cout << "OK\n";
     if (reply) {
       const std::int64_t now_us = (l.style == host::LineStyle::kCandump && o.log_timing)
