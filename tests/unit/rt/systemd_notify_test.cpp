@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "focrt/rt/alloc_guard.hpp"
 #include "focrt/rt/clock.hpp"
 
 namespace focrt::rt {
@@ -80,6 +81,21 @@ TEST_F(SystemdNotifierTest, WatchdogIsKickedAtHalfTheInterval) {
   EXPECT_FALSE(n.kick_if_due(t0 + 150'000'000));  // only 50 ms since the last kick
   EXPECT_TRUE(n.kick_if_due(t0 + 200'000'000));
   EXPECT_EQ(socket_.receive(), "WATCHDOG=1");
+}
+
+TEST_F(SystemdNotifierTest, WatchdogKicksAllocateNothingAndNeverBlockOnAFullQueue) {
+  SystemdNotifier n;
+  const std::int64_t t0 = now_ns();
+  AllocationGuard guard;
+  int sent = 0;
+  // Nobody reads the socket: its datagram queue fills (net.unix.max_dgram_qlen, 10 by default); the kicks
+  // beyond that must fail at once, counted, instead of blocking the loop.
+  for (int i = 1; i <= 200; ++i) sent += n.kick_if_due(t0 + i * 100'000'000LL);
+  EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_GT(sent, 0);
+  EXPECT_EQ(static_cast<std::uint64_t>(sent) + n.kick_failures(), 200u);
+  EXPECT_GT(n.kick_failures(), 0u);
+  EXPECT_LT(now_ns() - t0, 1'000'000'000);
 }
 
 TEST(SystemdNotifier, WithoutSystemdEveryCallIsANoOp) {
