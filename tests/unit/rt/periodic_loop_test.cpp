@@ -64,8 +64,9 @@ TEST(PeriodicLoop, SleepingBodyIsCountedAsOverrunAndNoCatchUpBurstFollows) {
   EXPECT_GE(loop.counters().overruns, 1u);
   EXPECT_GE(loop.counters().missed_periods, 3u);
   // Every cycle that ran plus every grid point skipped accounts for the whole span of the grid.
-  EXPECT_EQ(loop.counters().cycles + loop.counters().missed_periods - 1,
-            static_cast<std::uint64_t>((releases.back() - releases.front()) / kPeriod));
+  // (Up to the next release: the last cycle may itself have overrun on a loaded machine.)
+  EXPECT_EQ(loop.counters().cycles + loop.counters().missed_periods,
+            static_cast<std::uint64_t>((loop.next_release_ns() - releases.front()) / kPeriod));
   // After the overrun the next cycle starts on a future grid point, not immediately; cycles never bunch.
   for (std::size_t i = 1; i < releases.size(); ++i) {
     EXPECT_GE(releases[i] - releases[i - 1], kPeriod) << i;
