@@ -275,7 +275,7 @@ TEST_F(IpcRoudi, DataTriggeredLoopRunsOnTheWaiter) {
 
 TEST_F(IpcRoudi, PublisherKilledWithSigkillDoesNotWedgeTheOthers) {
   REQUIRE_ROUDI();
-  auto sub = Subscriber<MotorStates>::create("sigkill", SubscriberOptions{.queue_capacity = 8});
+  auto sub = Subscriber<MotorStates>::create("sigkill", SubscriberOptions{.queue_capacity = 64});
   ASSERT_TRUE(sub.ok());
   const pid_t victim = test::spawn(FOCRT_IPC_PEER, {"hold", "sigkill", "5000"}, log_path("victim"));
   ASSERT_GT(victim, 0);
@@ -299,18 +299,18 @@ TEST_F(IpcRoudi, PublisherKilledWithSigkillDoesNotWedgeTheOthers) {
   while (sub->take(m)) {
   }
   const pid_t next =
-      test::spawn(FOCRT_IPC_PEER, {"publish", "sigkill", "30", "1000", "7000"}, log_path("next"));
+      test::spawn(FOCRT_IPC_PEER, {"publish", "sigkill", "30", "1000", "1000000"}, log_path("next"));
   ASSERT_GT(next, 0);
   int fresh = 0;
   const std::int64_t deadline = rt::now_ns() + 10'000 * kMs;
   while (fresh < 30 && rt::now_ns() < deadline) {
     if (sub->take(m)) {
-      if (m.motors[0].position_rad > 7000.0) ++fresh;
+      if (m.motors[0].position_rad > 1000000.0) ++fresh;
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
-  EXPECT_GE(fresh, 25);  // queue depth 8 at 1 kHz: a short stall of this reader may drop a few
+  EXPECT_EQ(fresh, 30);
   EXPECT_EQ(test::wait_exit(next, std::chrono::seconds(10)), std::optional<int>(0))
       << test::read_file(log_path("next"));
   EXPECT_TRUE(roudi_running());
