@@ -193,3 +193,31 @@ TEST(SilPwmRate, ServoConfiguredForAnotherRateThanTheTimerFaultsWithTimingViolat
 
 }  // namespace
 }  // namespace focrt::fw::test
+
+namespace focrt::fw::test {
+namespace {
+
+TEST(SilFloat32, SlowVelocityCommandStillMovesFarFromTheStartPosition) {
+  // float32 servo and plant, as on the MCU: after 300 rev of travel a float step is 3e-5 rev, far above
+  // the 5e-7 rev per period that 0.02 rev/s adds to the setpoint.
+  auto rig = x4114_rig<float>();
+  auto sil = make(rig);
+  auto fast = position_cmd<float>(std::numeric_limits<float>::quiet_NaN(), 100.0f);
+  fast.accel_limit_rev_s2 = 1000.0f;
+  sil->command(fast);
+  sil->run_for(3.0f);
+  ASSERT_GT(sil->status().position_rev, 250.0f);
+  auto slow = position_cmd<float>(std::numeric_limits<float>::quiet_NaN(), 0.02f);
+  slow.accel_limit_rev_s2 = 1000.0f;
+  sil->command(slow);
+  sil->run_for(0.5f);
+  const float s0 = sil->status().position_rev;
+  const double t0 = double(sil->true_position_rev());
+  sil->run_for(1.0f);
+  EXPECT_NEAR(double(sil->true_position_rev()) - t0, 0.02, 0.002);
+  EXPECT_NEAR(sil->status().position_rev - s0, 0.02f, 0.002f);
+  EXPECT_EQ(sil->status().fault, Fault::kNone);
+}
+
+}  // namespace
+}  // namespace focrt::fw::test

@@ -115,3 +115,24 @@ TEST(TrajectoryLimiter, ReversingTargetMidMoveNeverExceedsTheAccelerationLimit) 
 }
 
 }  // namespace
+
+namespace {
+using focrt::control::TrajectoryLimiter;
+
+TEST(TrajectoryLimiter, FloatSetpointKeepsMovingSlowlyFarFromZero) {
+  // At 300 rev a float step is 3e-5 rev; 0.02 rev/s at 40 kHz adds 5e-7 rev per step.
+  TrajectoryLimiter<float> tl;
+  tl.reset(300.0f, 0.02f);
+  for (int i = 0; i < 40000; ++i) tl.isr_update(NAN, 0.02f, {10.0f, 100.0f}, 1.0f / 40000.0f);
+  EXPECT_NEAR(tl.setpoint().position_rev, 300.02f, 1e-4f);
+}
+
+TEST(TrajectoryLimiter, FloatSetpointReachesADistantTargetExactly) {
+  TrajectoryLimiter<float> tl;
+  tl.reset(1000.0f, 0.0f);
+  for (int i = 0; i < 80000; ++i) tl.isr_update(1000.5f, 0.0f, {2.0f, 10.0f}, 1.0f / 40000.0f);
+  EXPECT_FLOAT_EQ(tl.setpoint().position_rev, 1000.5f);
+  EXPECT_TRUE(tl.setpoint().complete);
+}
+
+}  // namespace

@@ -289,7 +289,7 @@ class Servo {
         traj_.reset(s_.position_rev, s_.velocity_rev_s);
         law_.reset();
       }
-      target_position_rev_ = cmd.position_rev;
+      target_position_.set(cmd.position_rev);
       target_position_finite_ = std::isfinite(cmd.position_rev);
       target_velocity_rev_s_ = std::isfinite(cmd.velocity_rev_s) ? cmd.velocity_rev_s : T(0);
       limits_.max_velocity_rev_s =
@@ -309,8 +309,8 @@ class Servo {
     const T current_torque_limit = s_.current_limit_A * d.kt_Nm_A;
     control::PositionGains<T> g = d.position_gains;
     if (s_.mode == Mode::kPosition) {
-      if (target_position_finite_) target_position_rev_ += target_velocity_rev_s_ * d.ts_s;
-      const auto& sp = traj_.isr_update(target_position_rev_, target_velocity_rev_s_, limits_, d.ts_s);
+      if (target_position_finite_) target_position_.add(target_velocity_rev_s_ * d.ts_s);
+      const auto& sp = traj_.isr_update(target_position_.sum, target_velocity_rev_s_, limits_, d.ts_s);
       in.position_cmd_rev = sp.position_rev;
       in.velocity_cmd_rev_s = sp.velocity_rev_s;
       in.feedforward_Nm = cmd.feedforward_Nm;
@@ -455,7 +455,7 @@ class Servo {
   foc::Dq<T> i_meas_{};
   foc::Dq<T> i_ref_{};
   foc::Dq<T> v_out_{};
-  T target_position_rev_ = T(0);
+  control::CompensatedSum<T> target_position_{};  // advances at the commanded velocity
   bool target_position_finite_ = false;
   T target_velocity_rev_s_ = T(0);
   T last_v_mag_V_ = T(0);

@@ -32,4 +32,23 @@ constexpr T wrap_half_small(T x) {
   return x - floor_small(x + T(0.5));
 }
 
+// Compensated (Kahan) running sum: position setpoints integrate increments of v·dt that are far below the
+// float spacing at large positions (at 300 rev a float step is 3e-5 rev, at 0.02 rev/s and 40 kHz the
+// increment is 5e-7); plain += would stall there. Must not be compiled with -ffast-math (reassociation).
+template <typename T>
+struct CompensatedSum {
+  T sum = T(0);
+  T carry = T(0);
+  void set(T x) {
+    sum = x;
+    carry = T(0);
+  }
+  void add(T x) {
+    const T y = x - carry;
+    const T t = sum + y;
+    carry = (t - sum) - y;
+    sum = t;
+  }
+};
+
 }  // namespace focrt::control

@@ -32,6 +32,7 @@ class TrajectoryLimiter {
   // Start from the measured state (entering position mode from another mode).
   void reset(T position_rev, T velocity_rev_s) {
     sp_ = TrajectorySetpoint<T>{position_rev, velocity_rev_s, T(0), false};
+    pos_.set(position_rev);
   }
 
   const TrajectorySetpoint<T>& setpoint() const { return sp_; }
@@ -51,7 +52,8 @@ class TrajectoryLimiter {
       // Velocity mode: ramp velocity, integrate position.
       const T dv = limit_step(v_target - v_prev, c_.a_step);
       const T v_new = v_prev + dv;
-      sp_.position_rev += T(0.5) * (v_prev + v_new) * dt_s;
+      pos_.add(T(0.5) * (v_prev + v_new) * dt_s);
+      sp_.position_rev = pos_.sum;
       sp_.velocity_rev_s = v_new;
       sp_.acceleration_rev_s2 = dv * c_.inv_dt;
       sp_.complete = (v_new == v_target);
@@ -60,6 +62,7 @@ class TrajectoryLimiter {
 
     if (c_.unlimited) {
       sp_.position_rev = target_position_rev;
+      pos_.set(target_position_rev);
       sp_.velocity_rev_s = target_velocity_rev_s;
       sp_.acceleration_rev_s2 = T(0);
       sp_.complete = true;
@@ -78,6 +81,7 @@ class TrajectoryLimiter {
       // Locked on: follow the target exactly.
       sp_.acceleration_rev_s2 = (v_target - v_prev) * c_.inv_dt;
       sp_.position_rev = target_position_rev;
+      pos_.set(target_position_rev);
       sp_.velocity_rev_s = v_target;
       sp_.complete = true;
       return sp_;
@@ -97,7 +101,8 @@ class TrajectoryLimiter {
     v_des = max_of(-v_max, min_of(v_max, v_des));
     const T dv = limit_step(v_des - v_prev, a_step);
     const T v_new = v_prev + dv;
-    sp_.position_rev += T(0.5) * (v_prev + v_new) * dt_s;
+    pos_.add(T(0.5) * (v_prev + v_new) * dt_s);
+    sp_.position_rev = pos_.sum;
     sp_.velocity_rev_s = v_new;
     sp_.acceleration_rev_s2 = dv * c_.inv_dt;
     sp_.complete = false;
@@ -136,6 +141,7 @@ class TrajectoryLimiter {
   }
 
   TrajectorySetpoint<T> sp_{};
+  CompensatedSum<T> pos_{};  // the setpoint position, integrated without losing small increments
   Cache c_{};
 };
 
