@@ -302,3 +302,21 @@ TEST(FwCanRegisters, MalformedFramesChangeNothing) {
   EXPECT_EQ(c.node().registers().commands_published(), 0u);
   EXPECT_FALSE(c.last_result().parse.ok());
 }
+
+TEST(FwCanRegisters, ADoubleControllerServesTheSameMap) {
+  focrt::fw::can::host::SimulatedController<double> c(
+      focrt::fw::can::host::controller_config_for<double>(1, focrt::motor::x4114_class<double>()));
+  c.advance(0.001);
+  protocol::FrameWriter w;
+  ASSERT_TRUE(protocol::add_current(w, protocol::CurrentCommand<double>{1.0, 0.0}));
+  ASSERT_TRUE(protocol::add_query(w));
+  const auto bytes = w.finish();
+  const auto reply = c.on_frame(frame_of(0x8001, bytes));
+  ASSERT_TRUE(reply);
+  protocol::ServoState<double> s;
+  ASSERT_TRUE(protocol::parse_servo_reply(reply->payload(), s).ok());
+  EXPECT_EQ(*s.mode, 0);  // the reply reflects the status before the ISR took the new command
+  c.advance(0.001);
+  EXPECT_EQ(c.status().mode, Mode::kCurrent);
+  EXPECT_EQ(c.node().registers().command().i_q_A, 1.0);
+}
