@@ -5,6 +5,8 @@
 // static balance kp·(x_cmd − x) + τ_ff = 0.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -154,4 +156,33 @@ TEST(FwSimReplay, MalformedInputNamesTheLineAndField) {
   const int status = ::pclose(p);
   EXPECT_NE(status, 0);
   EXPECT_NE(std::string(buf, n).find("line 3: data:"), std::string::npos) << std::string(buf, n);
+}
+
+namespace {
+std::string tunnel_line(const std::string& text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (const unsigned char ch : text + "\n") {
+    hex += kHex[ch >> 4];
+    hex += kHex[ch & 0xf];
+  }
+  char len[8];
+  std::snprintf(len, sizeof len, "%02zx", text.size() + 1);
+  return "can send 8001 4001" + std::string(len) + hex + "\n";
+}
+}  // namespace
+
+TEST(FwSimReplay, FlashFileKeepsConfWriteAcrossRuns) {
+  const std::string flash = ::testing::TempDir() + "/fwsim_flash_" + std::to_string(::getpid()) + ".bin";
+  std::remove(flash.c_str());
+  const std::string first = ::testing::TempDir() + "/fwsim_first.txt";
+  const std::string second = ::testing::TempDir() + "/fwsim_second.txt";
+  std::ofstream(first) << tunnel_line("conf set servo.pid_position.kp 4.5") << tunnel_line("conf write");
+  std::ofstream(second) << tunnel_line("conf get servo.pid_position.kp");
+  ASSERT_EQ(run_tool("--flash " + flash + " " + first).status, 0);
+  const ToolRun r = run_tool("--flash " + flash + " " + second);
+  ASSERT_EQ(r.status, 0);
+  // rcv 100 41 01 LEN "4.5\r\n"
+  EXPECT_NE(r.out.find("rcv 100 410105342e350d0a"), std::string::npos) << r.out;
+  std::remove(flash.c_str());
 }
