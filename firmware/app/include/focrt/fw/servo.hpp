@@ -90,6 +90,7 @@ class Servo {
   void poll(T dt_s) {
     const ServoStatus<T> s = status_buf_.read();
     if (!thermal_seeded_) {
+      if (s.isr_count == 0) return;  // no temperature sample yet to start the model from
       thermal_.reset(s.temperature_C);
       thermal_seeded_ = true;
     }
@@ -165,7 +166,7 @@ class Servo {
         f = Fault::kEncoder;
       } else if (timing.overrun) {
         f = Fault::kPwmCycleOverrun;
-      } else if (timing.cycles_per_period != 0 &&
+      } else if (timing.cycles_per_period != 0 && timing.cycles_since_last != 0 &&
                  (timing.cycles_since_last > timing.cycles_per_period + timing.cycles_per_period / 10 ||
                   timing.cycles_since_last + timing.cycles_per_period / 10 < timing.cycles_per_period)) {
         f = Fault::kTimingViolation;

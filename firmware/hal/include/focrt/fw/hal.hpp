@@ -40,8 +40,8 @@ struct EncoderSample {
 // Timer-side view of the control ISR, measured by the hardware (cycle counter, update-event flag).
 struct IsrTiming {
   std::uint32_t cycles_used_last = 0;   // cycles the previous ISR step took
-  std::uint32_t cycles_since_last = 0;  // cycles between the previous ISR entry and this one
-  std::uint32_t cycles_per_period = 0;  // nominal PWM period in cycles
+  std::uint32_t cycles_since_last = 0;  // cycles between the previous ISR entry and this one; 0 = unknown
+  std::uint32_t cycles_per_period = 0;  // nominal PWM period in cycles; 0 = no timing check
   bool overrun = false;                 // a PWM update event arrived while the previous step was running
 };
 
