@@ -1,0 +1,251 @@
+// focrt-can-transport: owns the deployment's CAN buses and releases the robot cycle. Each period it sends
+// every motor one frame (the newest vetted command, if fresh and not yet sent, plus a query), collects the
+// replies until the deadline, publishes one MotorStates, and between cycles tunnels one diagnostic-console
+// round trip. The cycle logic is libs/transport (TransportCycle); this file is configure → activate →
+// loop → deactivate around it.
+//
+// Topics ({"focrt", robot, ...}):
+//   subscribes  MotorCommands (queue 1: the newest only), DiagnosticRequest (queue 16)
+//   publishes   MotorStates (every cycle), DiagnosticReply, LoopStats.focrt-can-transport (1 Hz)
+// SIGTERM/SIGINT: one stop frame to every motor, then exit 0.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "focrt/config/deployment.hpp"
+#include "focrt/interfaces/diagnostic.hpp"
+#include "focrt/interfaces/messages.hpp"
+#include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
+#include "focrt/rt/clock.hpp"
+#include "focrt/rt/periodic_loop.hpp"
+#include "focrt/rt/process_setup.hpp"
+#include "focrt/rt/stop_signal.hpp"
+#include "focrt/rt/systemd_notify.hpp"
+#include "focrt/transport/cycle.hpp"
+#include "focrt/transport/setup.hpp"
+
+namespace {
+
+constexpr const char* kProcess = "focrt-can-transport";
+namespace fi = focrt::interfaces;
+
+const char* kUsage =
+    "usage: focrt-can-transport --deployment FILE [options]\n"
+    "  --deployment FILE      the robot's YAML deployment (buses, motors, rates)\n"
+    "  --duration S           stop after S seconds (default: until SIGTERM/SIGINT)\n"
+    "  --deadline-fraction F  reply deadline as a fraction of the period after the cycle start (default "
+    "0.6)\n"
+    "  --stale-after N        flag a motor stale after N missed replies in a row (default 1)\n"
+    "  --wire compact|float   register resolutions on the cyclic frames (default compact: int16)\n"
+    "  --bus-wait S           wait up to S seconds for focrt-motor-sim's simulated buses (default 10)\n"
+    "  --verbose              print a line per second\n";
+
+focrt::interfaces::LatencySummary summary(const focrt::rt::LatencyHistogram& h) {
+  fi::LatencySummary s;
+  s.count = h.count();
+  s.p50_ns = h.percentile_ns(0.5);
+  s.p99_ns = h.percentile_ns(0.99);
+  s.p999_ns = h.percentile_ns(0.999);
+  s.max_ns = h.max_ns();
+  s.mean_ns = h.mean_ns();
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  double duration_s = 0.0;
+  double deadline_fraction = 0.6;
+  unsigned stale_after = 1;
+  bool float_wire = false;
+  double bus_wait_s = 10.0;
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    const char* v = nullptr;
+    if (a == "--deployment" && (v = next())) {
+      path = v;
+    } else if (a == "--duration" && (v = next())) {
+      duration_s = std::atof(v);
+    } else if (a == "--deadline-fraction" && (v = next())) {
+      deadline_fraction = std::atof(v);
+    } else if (a == "--stale-after" && (v = next())) {
+      stale_after = static_cast<unsigned>(std::strtoul(v, nullptr, 10));
+    } else if (a == "--wire" && (v = next())) {
+      float_wire = std::string(v) == "float";
+      if (!float_wire && std::string(v) != "compact") {
+        std::fprintf(stderr, "focrt-can-transport: --wire takes compact or float\n");
+        return 2;
+      }
+    } else if (a == "--bus-wait" && (v = next())) {
+      bus_wait_s = std::atof(v);
+    } else if (a == "--verbose") {
+      verbose = true;
+    } else if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else {
+      std::fprintf(stderr, "focrt-can-transport: unknown argument '%s'\n%s", a.c_str(), kUsage);
+      return 2;
+    }
+  }
+  if (path.empty() || !(deadline_fraction > 0.0 && deadline_fraction < 1.0) || stale_after == 0) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+
+  // ---- configure
+  if (auto st = focrt::rt::install_stop_signal_handlers(); !st) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
+    return 1;
+  }
+  auto d = focrt::config::load_deployment(path);
+  if (!d) {
+    std::fprintf(stderr, "%s\n", d.error().c_str());
+    return 1;
+  }
+  auto setup = focrt::transport::transport_setup_from(*d);
+  if (!setup) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, setup.error().c_str());
+    return 1;
+  }
+  focrt::transport::TransportOptions opt = setup->options;
+  opt.stale_after_misses = stale_after;
+  if (float_wire) opt.wire = focrt::transport::float_wire_format();
+  const std::int64_t deadline_ns =
+      static_cast<std::int64_t>(deadline_fraction * static_cast<double>(opt.period_ns));
+  const std::int64_t diag_until_ns = opt.period_ns * 9 / 10;
+
+  auto buses =
+      focrt::transport::open_buses(*d, std::chrono::milliseconds(static_cast<long>(bus_wait_s * 1000)));
+  if (!buses) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, buses.error().c_str());
+    return 1;
+  }
+  auto cycle = focrt::transport::TransportCycle::create(setup->motors, buses->pointers(), opt);
+  if (!cycle) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, cycle.error().c_str());
+    return 1;
+  }
+  if (auto st = focrt::ipc::init_runtime(std::string(kProcess) + "-" + d->robot); !st) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
+    return 1;
+  }
+  auto states_pub = focrt::ipc::Publisher<fi::MotorStates>::create(d->robot);
+  auto reply_pub = focrt::ipc::Publisher<fi::DiagnosticReply>::create(d->robot, {.history_capacity = 4});
+  auto stats_pub = focrt::ipc::Publisher<fi::LoopStats>::create(d->robot, {.history_capacity = 1}, kProcess);
+  auto cmd_sub = focrt::ipc::Subscriber<fi::MotorCommands>::create(d->robot, {.queue_capacity = 1});
+  auto req_sub = focrt::ipc::Subscriber<fi::DiagnosticRequest>::create(d->robot, {.queue_capacity = 16});
+  if (!states_pub || !reply_pub || !stats_pub || !cmd_sub || !req_sub) {
+    std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kProcess);
+    return 1;
+  }
+
+  // ---- activate
+  const auto rtc = focrt::config::rt_config_for(*d, kProcess);
+  if (!rtc) {
+    std::fprintf(stderr, "%s: no process-table entry\n", kProcess);
+    return 1;
+  }
+  const focrt::rt::RtSetupReport report = focrt::rt::setup_realtime(*rtc);
+  if (!report.ok) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+    return 1;
+  }
+  if (!report.message.empty()) std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+  std::printf("%s: running robot %s, %zu motors on %zu buses, period %lld us, reply deadline %lld us, %s\n",
+              kProcess, d->robot.c_str(), setup->motors.size(), d->buses.size(),
+              static_cast<long long>(opt.period_ns / 1000), static_cast<long long>(deadline_ns / 1000),
+              report.realtime ? "SCHED_FIFO" : "development fallback (not real-time)");
+  std::fflush(stdout);
+  focrt::rt::SystemdNotifier notifier;
+  notifier.ready();
+
+  // ---- loop (RT: no allocation, no logging except the optional once-a-second line)
+  fi::MotorCommands commands{};
+  fi::MotorStates states{};
+  fi::DiagnosticRequest request{};
+  fi::DiagnosticReply reply{};
+  fi::LoopStats stats{};
+  std::strncpy(stats.process.data(), kProcess, stats.process.size() - 1);
+  stats.pid = static_cast<std::uint32_t>(getpid());
+  stats.period_ns = opt.period_ns;
+  stats.realtime = report.realtime ? 1 : 0;
+  focrt::rt::PeriodicLoop loop(opt.period_ns);
+  const std::int64_t start_ns = focrt::rt::now_ns();
+  std::int64_t next_stats_ns = start_ns + 1'000'000'000;
+  auto& t = *cycle;
+  loop.run([&](const focrt::rt::CycleInfo& info) {
+    if (cmd_sub->take_latest(commands) > 0) t.offer_commands(commands);
+    t.begin_cycle(focrt::rt::now_ns());
+    t.collect_replies(info.release_ns + deadline_ns);
+    t.finish_cycle(states, focrt::rt::now_ns());
+    states_pub->publish(states);
+
+    if (!t.diagnostic_active() && req_sub->take(request)) t.start_diagnostic(request, focrt::rt::now_ns());
+    if (t.diagnostic_active() && t.diagnostic_step(focrt::rt::now_ns(), info.release_ns + diag_until_ns) &&
+        t.take_diagnostic_reply(reply)) {
+      reply.publish_time_ns = focrt::rt::now_ns();
+      reply_pub->publish(reply);
+    }
+
+    const std::int64_t now = focrt::rt::now_ns();
+    notifier.kick_if_due(now);
+    if (now >= next_stats_ns) {
+      next_stats_ns += 1'000'000'000;
+      const auto& lc = loop.counters();
+      ++stats.seq;
+      stats.publish_time_ns = now;
+      stats.cycles = lc.cycles;
+      stats.overruns = lc.overruns;
+      stats.missed_periods = lc.missed_periods;
+      stats.deadline_misses = t.counters().missed_replies;
+      stats.dropped_samples = cmd_sub->sequence_gaps();
+      stats.wake_latency = summary(loop.wake_latency());
+      stats.cycle_time = summary(loop.cycle_time());
+      stats.cycle_time_buckets = loop.cycle_time().buckets();
+      stats_pub->publish(stats);
+      if (verbose) {
+        const auto& c = t.counters();
+        std::printf("%s: cycles %llu overruns %llu replies %llu missed %llu commands %llu query-only %llu\n",
+                    kProcess, static_cast<unsigned long long>(c.cycles),
+                    static_cast<unsigned long long>(lc.overruns), static_cast<unsigned long long>(c.replies),
+                    static_cast<unsigned long long>(c.missed_replies),
+                    static_cast<unsigned long long>(c.command_frames),
+                    static_cast<unsigned long long>(c.query_only_frames));
+        std::fflush(stdout);
+      }
+    }
+    return duration_s <= 0.0 || static_cast<double>(now - start_ns) * 1e-9 < duration_s;
+  });
+
+  // ---- deactivate: the motors are left stopped, whatever the supervisor last commanded.
+  notifier.stopping();
+  const std::size_t stopped = t.send_stop_all();
+  const auto& c = t.counters();
+  std::printf(
+      "%s: stopped %zu/%zu motors; cycles %llu overruns %llu missed periods %llu; frames %llu (commands "
+      "%llu, "
+      "query-only %llu), replies %llu, missed replies %llu, late %llu, malformed %llu, send failures %llu; "
+      "diagnostic requests %llu (timeouts %llu); wake latency p99 %lld us, cycle time p99 %lld us max %lld "
+      "us\n",
+      kProcess, stopped, t.motor_count(), static_cast<unsigned long long>(c.cycles),
+      static_cast<unsigned long long>(loop.counters().overruns),
+      static_cast<unsigned long long>(loop.counters().missed_periods),
+      static_cast<unsigned long long>(c.frames_sent), static_cast<unsigned long long>(c.command_frames),
+      static_cast<unsigned long long>(c.query_only_frames), static_cast<unsigned long long>(c.replies),
+      static_cast<unsigned long long>(c.missed_replies), static_cast<unsigned long long>(c.late_frames),
+      static_cast<unsigned long long>(c.malformed_frames), static_cast<unsigned long long>(c.send_failures),
+      static_cast<unsigned long long>(c.diagnostic_requests),
+      static_cast<unsigned long long>(c.diagnostic_timeouts),
+      static_cast<long long>(loop.wake_latency().percentile_ns(0.99) / 1000),
+      static_cast<long long>(loop.cycle_time().percentile_ns(0.99) / 1000),
+      static_cast<long long>(loop.cycle_time().max_ns() / 1000));
+  return 0;
+}

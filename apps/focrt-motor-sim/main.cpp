@@ -1,0 +1,270 @@
+// focrt-motor-sim: the robot's motor controllers, simulated. It creates every simulated bus of the
+// deployment (SimBus segments), puts one SimulatedController (SIL firmware + register server + plant) per
+// motor on its bus with the deployment's mechanical load (libs/sim SimRig), and runs them in real time in
+// lock-step 1 ms chunks (libs/sim SimRunner), serving the host's frames between PWM periods.
+//
+// Topics ({"focrt", robot, ...}):
+//   publishes  SimTruth (every chunk: true joint angles, foot position), LoopStats.focrt-motor-sim (1 Hz:
+//              wake_latency = how far behind real time each chunk started; cycle_time = compute per chunk;
+//              overruns = chunks that ended after the next release; missed_periods = ms given up by resyncs)
+// SIGTERM/SIGINT: stops, removes its bus segments, exits 0.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "focrt/can/sim_bus.hpp"
+#include "focrt/config/deployment.hpp"
+#include "focrt/interfaces/messages.hpp"
+#include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
+#include "focrt/rt/clock.hpp"
+#include "focrt/rt/process_setup.hpp"
+#include "focrt/rt/stop_signal.hpp"
+#include "focrt/sim/sim_rig.hpp"
+#include "focrt/sim/sim_runner.hpp"
+#include "focrt/sim/sim_truth.hpp"
+
+namespace {
+
+constexpr const char* kProcess = "focrt-motor-sim";
+namespace fi = focrt::interfaces;
+
+const char* kUsage =
+    "usage: focrt-motor-sim --deployment FILE [options]\n"
+    "  --deployment FILE     the robot's YAML deployment (every bus must be type: sim)\n"
+    "  --duration S          stop after S seconds (default: until SIGTERM/SIGINT)\n"
+    "  --plant-substeps N    RK4 substeps per PWM period in each motor plant (default 1)\n"
+    "  --pwm-rate HZ         override simulation.pwm_rate_hz (15000-60000, whole periods per ms)\n"
+    "  --no-ipc              do not publish SimTruth / LoopStats (runs without RouDi)\n"
+    "  --verbose             print a line per second\n";
+
+fi::LatencySummary summary(const focrt::rt::LatencyHistogram& h) {
+  fi::LatencySummary s;
+  s.count = h.count();
+  s.p50_ns = h.percentile_ns(0.5);
+  s.p99_ns = h.percentile_ns(0.99);
+  s.p999_ns = h.percentile_ns(0.999);
+  s.max_ns = h.max_ns();
+  s.mean_ns = h.mean_ns();
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  double duration_s = 0.0;
+  int substeps = 1;
+  double pwm_rate = 0.0;
+  bool ipc = true;
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    const char* v = nullptr;
+    if (a == "--deployment" && (v = next())) {
+      path = v;
+    } else if (a == "--duration" && (v = next())) {
+      duration_s = std::atof(v);
+    } else if (a == "--plant-substeps" && (v = next())) {
+      substeps = std::atoi(v);
+    } else if (a == "--pwm-rate" && (v = next())) {
+      pwm_rate = std::atof(v);
+    } else if (a == "--no-ipc") {
+      ipc = false;
+    } else if (a == "--verbose") {
+      verbose = true;
+    } else if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else {
+      std::fprintf(stderr, "%s: unknown argument '%s'\n%s", kProcess, a.c_str(), kUsage);
+      return 2;
+    }
+  }
+  if (path.empty()) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+
+  // ---- configure
+  if (auto st = focrt::rt::install_stop_signal_handlers(); !st) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
+    return 1;
+  }
+  auto d = focrt::config::load_deployment(path);
+  if (!d) {
+    std::fprintf(stderr, "%s\n", d.error().c_str());
+    return 1;
+  }
+  for (const auto& b : d->buses) {
+    if (b.type != focrt::config::BusType::kSim) {
+      std::fprintf(stderr,
+                   "%s: bus %s is not simulated (type: socketcan); focrt-motor-sim only runs sim buses\n",
+                   kProcess, b.name.c_str());
+      return 1;
+    }
+  }
+  auto rig_cfg = focrt::sim::rig_config_from(*d, substeps);
+  if (!rig_cfg) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, rig_cfg.error().c_str());
+    return 1;
+  }
+  if (pwm_rate > 0.0) rig_cfg->pwm_rate_Hz = pwm_rate;
+  auto rig = focrt::sim::SimRig::create(*rig_cfg);
+  if (!rig) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, rig.error().c_str());
+    return 1;
+  }
+
+  // The buses: created here (the simulator is the hardware), removed on exit by the owning endpoints.
+  focrt::can::SimBus::remove_stale_segments();
+  std::vector<std::unique_ptr<focrt::can::Bus>> rx, tx;
+  for (const auto& b : d->buses) {
+    focrt::can::SimBusConfig bc;
+    bc.timing.nominal_bps = static_cast<std::uint32_t>(b.arbitration_bitrate_bps);
+    bc.timing.data_bps = static_cast<std::uint32_t>(b.data_bitrate_bps);
+    auto owner = focrt::can::SimBus::create(b.interface, bc);
+    if (!owner.bus) {
+      std::fprintf(stderr, "%s: bus %s: %s (is another focrt-motor-sim running for robot %s?)\n", kProcess,
+                   b.name.c_str(), owner.error.c_str(), d->robot.c_str());
+      return 1;
+    }
+    auto reader = focrt::can::SimBus::open(b.interface);
+    if (!reader.bus) {
+      std::fprintf(stderr, "%s: bus %s: %s\n", kProcess, b.name.c_str(), reader.error.c_str());
+      return 1;
+    }
+    tx.push_back(std::move(owner.bus));
+    rx.push_back(std::move(reader.bus));
+  }
+  auto runner = focrt::sim::SimRunner::create(**rig, std::move(rx), std::move(tx));
+  if (!runner) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, runner.error().c_str());
+    return 1;
+  }
+
+  std::optional<focrt::ipc::Publisher<focrt::sim::SimTruth>> truth_pub;
+  std::optional<focrt::ipc::Publisher<fi::LoopStats>> stats_pub;
+  if (ipc) {
+    if (auto st = focrt::ipc::init_runtime(std::string(kProcess) + "-" + d->robot); !st) {
+      std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
+      return 1;
+    }
+    auto tp = focrt::ipc::Publisher<focrt::sim::SimTruth>::create(d->robot, {.history_capacity = 1});
+    auto sp = focrt::ipc::Publisher<fi::LoopStats>::create(d->robot, {.history_capacity = 1}, kProcess);
+    if (!tp || !sp) {
+      std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kProcess);
+      return 1;
+    }
+    truth_pub.emplace(std::move(tp.value()));
+    stats_pub.emplace(std::move(sp.value()));
+  }
+
+  // ---- activate
+  const auto rtc = focrt::config::rt_config_for(*d, kProcess);
+  if (!rtc) {
+    std::fprintf(stderr, "%s: no process-table entry\n", kProcess);
+    return 1;
+  }
+  const focrt::rt::RtSetupReport report = focrt::rt::setup_realtime(*rtc);
+  if (!report.ok) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+    return 1;
+  }
+  if (!report.message.empty()) std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+  auto& r = **runner;
+  auto& sim = **rig;
+  r.start();  // receiver threads inherit the CPU and scheduling just set
+  std::printf(
+      "%s: running robot %s, %zu simulated controllers on %zu buses, PWM %.0f Hz, %d plant substep%s, "
+      "load %s, %s\n",
+      kProcess, d->robot.c_str(), sim.motor_count(), d->buses.size(), rig_cfg->pwm_rate_Hz, substeps,
+      substeps == 1 ? "" : "s",
+      rig_cfg->load == focrt::sim::SimLoad::kLeg       ? "two-link leg"
+      : rig_cfg->load == focrt::sim::SimLoad::kInertia ? "inertia"
+                                                       : "none",
+      report.realtime ? "SCHED_FIFO" : "development fallback (not real-time)");
+  std::fflush(stdout);
+
+  // ---- loop
+  fi::LoopStats stats{};
+  std::strncpy(stats.process.data(), kProcess, stats.process.size() - 1);
+  stats.pid = static_cast<std::uint32_t>(getpid());
+  stats.period_ns = 1'000'000;
+  stats.realtime = report.realtime ? 1 : 0;
+  const std::int64_t start_ns = focrt::rt::now_ns();
+  std::int64_t next_stats_ns = start_ns + 1'000'000'000;
+  focrt::rt::StopFlag& stop = focrt::rt::process_stop_flag();
+  r.run(stop, [&](const focrt::sim::ChunkInfo& info) {
+    if (truth_pub) {
+      truth_pub->publish_with([&](focrt::sim::SimTruth& t) {
+        t.motor_count = static_cast<std::uint32_t>(sim.motor_count());
+        t.seq = info.chunk;
+        t.sim_time_ns = static_cast<std::int64_t>(sim.time_s() * 1e9);
+        t.publish_time_ns = focrt::rt::now_ns();
+        for (std::size_t i = 0; i < sim.motor_count() && i < t.joints.size(); ++i) {
+          t.joints[i].id = sim.config().motors[i].id;
+          t.joints[i].position_rad = sim.joint_position_rad(i);
+          t.joints[i].velocity_rad_s = sim.joint_velocity_rad_s(i);
+        }
+        if (const auto foot = sim.foot_position_m()) {
+          t.foot_valid = 1;
+          t.foot_x_m = foot->x;
+          t.foot_z_m = foot->z;
+        }
+      });
+    }
+    const std::int64_t now = info.end_ns;
+    if (now >= next_stats_ns) {
+      next_stats_ns += 1'000'000'000;
+      const auto& s = r.stats();
+      ++stats.seq;
+      stats.publish_time_ns = now;
+      stats.cycles = s.chunks;
+      stats.overruns = s.late_chunks;
+      stats.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
+      stats.dropped_samples = s.rx_ring_overflows;
+      stats.wake_latency = summary(r.lag());
+      stats.cycle_time = summary(r.compute_time());
+      stats.cycle_time_buckets = r.compute_time().buckets();
+      if (stats_pub) stats_pub->publish(stats);
+      if (verbose) {
+        std::printf(
+            "%s: sim %.3f s, behind %lld us (p99 %lld us), late chunks %llu, resyncs %llu, frames %llu\n",
+            kProcess, sim.time_s(), static_cast<long long>(s.behind_ns / 1000),
+            static_cast<long long>(r.lag().percentile_ns(0.99) / 1000),
+            static_cast<unsigned long long>(s.late_chunks), static_cast<unsigned long long>(s.resyncs),
+            static_cast<unsigned long long>(s.frames_in));
+        std::fflush(stdout);
+      }
+    }
+    if (duration_s > 0.0 && static_cast<double>(now - start_ns) * 1e-9 >= duration_s) stop.request();
+  });
+
+  // ---- deactivate
+  r.stop();
+  const auto& s = r.stats();
+  const double wall_s = static_cast<double>(focrt::rt::now_ns() - start_ns) * 1e-9;
+  std::printf(
+      "%s: simulated %.3f s in %.3f s wall; chunks %llu, late %llu, resyncs %llu (slipped %.3f s); behind "
+      "real "
+      "time p50 %lld us p99 %lld us max %lld us; compute per 1 ms chunk p50 %lld us p99 %lld us; frames "
+      "%llu, "
+      "replies %llu, ring overflows %llu\n",
+      kProcess, sim.time_s(), wall_s, static_cast<unsigned long long>(s.chunks),
+      static_cast<unsigned long long>(s.late_chunks), static_cast<unsigned long long>(s.resyncs),
+      static_cast<double>(s.slipped_ns) * 1e-9, static_cast<long long>(r.lag().percentile_ns(0.5) / 1000),
+      static_cast<long long>(r.lag().percentile_ns(0.99) / 1000),
+      static_cast<long long>(r.lag().max_ns() / 1000),
+      static_cast<long long>(r.compute_time().percentile_ns(0.5) / 1000),
+      static_cast<long long>(r.compute_time().percentile_ns(0.99) / 1000),
+      static_cast<unsigned long long>(s.frames_in), static_cast<unsigned long long>(s.replies_out),
+      static_cast<unsigned long long>(s.rx_ring_overflows));
+  return 0;
+}

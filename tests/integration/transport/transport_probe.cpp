@@ -1,0 +1,105 @@
+// A stand-in for the supervisor and for a reader of MotorStates, as its own process (a process registered
+// with RouDi is signalled when RouDi stops, so the test process itself never registers).
+//   transport_probe ROBOT hold ID POSITION_RAD SECONDS   publish a position hold each ms, report the states
+//   transport_probe ROBOT watch SECONDS                   read MotorStates only, report the last ones
+//   transport_probe ROBOT diag ID "LINE"                  one DiagnosticRequest, report the reply
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include "focrt/interfaces/diagnostic.hpp"
+#include "focrt/interfaces/messages.hpp"
+#include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
+#include "focrt/rt/clock.hpp"
+
+namespace fi = focrt::interfaces;
+using focrt::rt::now_ns;
+
+int main(int argc, char** argv) {
+  if (argc < 4) return 2;
+  const std::string robot = argv[1];
+  const std::string mode = argv[2];
+  if (!focrt::ipc::init_runtime("transport-probe-" + std::to_string(getpid()))) return 3;
+  auto states = focrt::ipc::Subscriber<fi::MotorStates>::create(robot, {.queue_capacity = 1});
+  if (!states) return 3;
+  if (mode == "hold" || mode == "watch") {
+    const bool hold = mode == "hold";
+    const int id = hold ? std::atoi(argv[3]) : 0;
+    const double target = hold && argc > 4 ? std::atof(argv[4]) : 0.0;
+    const double seconds = std::atof(argv[hold ? 5 : 3]);
+    auto cmds = focrt::ipc::Publisher<fi::MotorCommands>::create(robot);
+    if (!cmds) return 3;
+    fi::MotorStates last{};
+    std::uint64_t received = 0;
+    const std::int64_t end = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
+    std::uint64_t seq = 0;
+    while (now_ns() < end) {
+      fi::MotorStates s;
+      if (states->take_latest(s) > 0) {
+        last = s;
+        ++received;
+        if (hold) {
+          fi::MotorCommands m;
+          m.motor_count = 1;
+          m.seq = ++seq;
+          m.source_seq = s.seq;
+          m.source_sample_time_ns = s.sample_time_ns;
+          m.publish_time_ns = now_ns();
+          m.motors[0].id = static_cast<std::uint8_t>(id);
+          m.motors[0].mode = fi::MotorMode::kPosition;
+          m.motors[0].position_rad = target;
+          m.motors[0].kp_scale = 1.0;
+          m.motors[0].kd_scale = 1.0;
+          m.motors[0].max_torque_Nm = 0.5;
+          m.motors[0].watchdog_timeout_s = 0.05;
+          cmds->publish(m);
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    std::printf("RECEIVED %llu seq %llu gaps %llu\n", static_cast<unsigned long long>(received),
+                static_cast<unsigned long long>(last.seq),
+                static_cast<unsigned long long>(states->sequence_gaps()));
+    for (std::uint32_t i = 0; i < last.motor_count; ++i) {
+      const auto& m = last.motors[i];
+      std::printf("MOTOR %d mode %d fault %d stale %d position %.5f velocity %.5f\n", m.id,
+                  static_cast<int>(m.mode), m.fault, m.stale, m.position_rad, m.velocity_rad_s);
+    }
+    return 0;
+  }
+  if (mode == "diag" && argc > 4) {
+    auto req = focrt::ipc::Publisher<fi::DiagnosticRequest>::create(robot);
+    auto rep = focrt::ipc::Subscriber<fi::DiagnosticReply>::create(robot, {.queue_capacity = 4});
+    if (!req || !rep) return 3;
+    // Wait until the transport has subscribed, then ask.
+    const std::int64_t end = now_ns() + 5'000'000'000;
+    while (!req->has_subscribers() && now_ns() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    fi::DiagnosticRequest q;
+    q.motor_id = static_cast<std::uint8_t>(std::atoi(argv[3]));
+    q.seq = 1;
+    q.publish_time_ns = now_ns();
+    if (!fi::set_request_text(q, argv[4])) return 2;
+    req->publish(q);
+    fi::DiagnosticReply r;
+    while (now_ns() < end) {
+      if (rep->take(r) && r.seq == 1) {
+        std::string text(r.text_view());
+        for (auto& c : text) {
+          if (c == '\r' || c == '\n') c = ' ';
+        }
+        std::printf("DIAG result %d ok %d text [%s]\n", static_cast<int>(r.result), r.ok, text.c_str());
+        return 0;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::printf("DIAG none\n");
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,190 @@
+// The real focrt-motor-sim and focrt-can-transport binaries on a simulated bus with a private RouDi:
+// vetted commands published in shared memory move the simulated motor, the diagnostic proxy reaches the
+// firmware console, the firmware watchdog stops the motor once commands cease (the transport only
+// queries), and SIGTERM ends both processes cleanly leaving no bus segment behind.
+#include <dirent.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "focrt/can/sim_bus.hpp"
+#include "focrt/ipc/runtime.hpp"
+
+extern char** environ;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class Child {
+ public:
+  Child(std::vector<std::string> args, const std::string& out_path) : out_(out_path) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ok_ = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) == 0;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    std::remove(out_.c_str());
+  }
+  bool ok() const { return ok_; }
+  std::string output() const { return slurp(out_); }
+  bool wait_for_text(const std::string& text, double timeout_s) const {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      if (output().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+  void signal(int sig) const { kill(pid_, sig); }
+  int wait_exit(double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        reaped_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return -1;
+  }
+
+ private:
+  std::string out_;
+  pid_t pid_ = -1;
+  bool ok_ = false;
+  bool reaped_ = false;
+};
+
+std::string write_deployment(const std::string& robot) {
+  std::string yaml = slurp(std::string(FOCRT_SOURCE_DIR) + "/config/sim_single_motor.yaml");
+  yaml = std::regex_replace(yaml, std::regex("\nrobot: [a-z0-9_-]+"), "\nrobot: " + robot);
+  const std::string path = "/tmp/focrt_tp_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << yaml;
+  return path;
+}
+
+bool bus_segment_exists(const std::string& robot) {
+  DIR* d = opendir("/dev/shm");
+  if (d == nullptr) return false;
+  bool found = false;
+  const std::string prefix = "focrt-can-" + robot;
+  while (dirent* e = readdir(d)) {
+    if (std::string(e->d_name).rfind(prefix, 0) == 0) found = true;
+  }
+  closedir(d);
+  return found;
+}
+
+// "MOTOR 1 mode 10 ... position 0.49" -> the number after `key`.
+double field(const std::string& out, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex("MOTOR 1 .*" + key + " (-?[0-9.]+)"))) return -1e9;
+  return std::stod(m[1]);
+}
+
+}  // namespace
+
+TEST(TransportProcess, CommandsMoveTheSimulatedMotorDiagnosticsReachItAndSigtermLeavesItStopped) {
+  if (focrt::ipc::roudi_running()) GTEST_SKIP() << "another RouDi runs on this host; this test needs its own";
+  focrt::ipc::RoudiProcess::Options ro;
+  ro.config_file = std::string(FOCRT_SOURCE_DIR) + "/config/roudi.toml";
+  auto roudi = focrt::ipc::RoudiProcess::start(ro);
+  ASSERT_TRUE(roudi.ok()) << roudi.error();
+
+  const std::string robot = "tpint" + std::to_string(getpid());
+  const std::string deployment = write_deployment(robot);
+  const std::string tag = std::to_string(getpid());
+  {
+    Child sim({FOCRT_MOTOR_SIM_BINARY, "--deployment", deployment}, "/tmp/focrt_tp_sim_" + tag);
+    ASSERT_TRUE(sim.ok());
+    ASSERT_TRUE(sim.wait_for_text("running robot", 15.0)) << sim.output();
+    Child transport({FOCRT_TRANSPORT_BINARY, "--deployment", deployment}, "/tmp/focrt_tp_tr_" + tag);
+    ASSERT_TRUE(transport.ok());
+    ASSERT_TRUE(transport.wait_for_text("running robot", 15.0)) << transport.output();
+
+    // Diagnostic proxy: the firmware console answers through the transport.
+    Child diag({FOCRT_TRANSPORT_PROBE, robot, "diag", "1", "conf get servo.default_timeout_s"},
+               "/tmp/focrt_tp_diag_" + tag);
+    ASSERT_EQ(diag.wait_exit(15.0), 0) << diag.output() << transport.output();
+    EXPECT_NE(diag.output().find("DIAG result 0 ok 1 text [0.1"), std::string::npos) << diag.output();
+
+    // A supervisor stand-in holds the joint at 0.5 rad for 1.5 s.
+    Child hold({FOCRT_TRANSPORT_PROBE, robot, "hold", "1", "0.5", "1.5"}, "/tmp/focrt_tp_hold_" + tag);
+    ASSERT_EQ(hold.wait_exit(20.0), 0) << hold.output();
+    const std::string h = hold.output();
+    EXPECT_EQ(field(h, "mode"), 10.0) << h;
+    EXPECT_NEAR(field(h, "position"), 0.5, 0.05) << h;
+    EXPECT_EQ(field(h, "stale"), 0.0) << h;
+
+    // No more commands: the transport only queries, so the firmware watchdog (0.05 s) ends position mode.
+    Child watch({FOCRT_TRANSPORT_PROBE, robot, "watch", "0.4"}, "/tmp/focrt_tp_watch_" + tag);
+    ASSERT_EQ(watch.wait_exit(20.0), 0) << watch.output();
+    EXPECT_EQ(field(watch.output(), "mode"), 11.0) << watch.output();
+
+    transport.signal(SIGTERM);
+    EXPECT_EQ(transport.wait_exit(10.0), 0) << transport.output();
+    EXPECT_NE(transport.output().find("stopped 1/1 motors"), std::string::npos) << transport.output();
+    EXPECT_NE(transport.output().find("malformed 0"), std::string::npos) << transport.output();
+    sim.signal(SIGTERM);
+    EXPECT_EQ(sim.wait_exit(10.0), 0) << sim.output();
+    EXPECT_NE(sim.output().find("simulated"), std::string::npos) << sim.output();
+  }
+  EXPECT_FALSE(bus_segment_exists(robot));
+  std::remove(deployment.c_str());
+  EXPECT_TRUE(roudi->stop());
+}
+
+TEST(TransportProcess, FailsClearlyWhenTheSimulatedBusIsMissing) {
+  const std::string robot = "tpnobus" + std::to_string(getpid());
+  const std::string deployment = write_deployment(robot);
+  Child transport({FOCRT_TRANSPORT_BINARY, "--deployment", deployment, "--bus-wait", "0.2"},
+                  "/tmp/focrt_tp_nobus_" + std::to_string(getpid()));
+  ASSERT_TRUE(transport.ok());
+  EXPECT_EQ(transport.wait_exit(10.0), 1) << transport.output();
+  EXPECT_NE(transport.output().find("is focrt-motor-sim running?"), std::string::npos) << transport.output();
+  std::remove(deployment.c_str());
+}
+
+TEST(MotorSimProcess, RefusesToStartASecondSimulatorOnTheSameBuses) {
+  const std::string robot = "tpdup" + std::to_string(getpid());
+  const std::string deployment = write_deployment(robot);
+  const std::string tag = std::to_string(getpid());
+  Child first({FOCRT_MOTOR_SIM_BINARY, "--deployment", deployment, "--no-ipc"}, "/tmp/focrt_tp_dup1_" + tag);
+  ASSERT_TRUE(first.wait_for_text("running robot", 15.0)) << first.output();
+  Child second({FOCRT_MOTOR_SIM_BINARY, "--deployment", deployment, "--no-ipc"}, "/tmp/focrt_tp_dup2_" + tag);
+  EXPECT_EQ(second.wait_exit(10.0), 1) << second.output();
+  EXPECT_NE(second.output().find("another focrt-motor-sim"), std::string::npos) << second.output();
+  first.signal(SIGTERM);
+  EXPECT_EQ(first.wait_exit(10.0), 0) << first.output();
+  EXPECT_FALSE(bus_segment_exists(robot));
+  std::remove(deployment.c_str());
+}

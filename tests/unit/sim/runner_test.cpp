@@ -1,0 +1,70 @@
+// SimRunner in real time: a host on the same SimBus queries a simulated controller and gets its replies
+// promptly, and simulated time keeps up with the wall clock.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "focrt/can/sim_bus.hpp"
+#include "focrt/motor/presets.hpp"
+#include "focrt/rt/clock.hpp"
+#include "focrt/sim/sim_runner.hpp"
+
+namespace fs = focrt::sim;
+
+TEST(SimRunner, AnswersQueriesPromptlyAndSimulatedTimeKeepsUpWithTheWallClock) {
+  const std::string name = "appsa-runner-" + std::to_string(getpid());
+  auto host = focrt::can::SimBus::create(name);
+  auto rx = focrt::can::SimBus::open(name);
+  auto tx = focrt::can::SimBus::open(name);
+  ASSERT_TRUE(host.bus && rx.bus && tx.bus);
+  fs::SimRigConfig c;
+  fs::SimMotor m;
+  m.id = 3;
+  m.params = focrt::motor::x4114_class<float>();
+  c.motors = {m};
+  auto rig = fs::SimRig::create(c);
+  ASSERT_TRUE(rig.ok());
+  std::vector<std::unique_ptr<focrt::can::Bus>> rxs, txs;
+  rxs.push_back(std::move(rx.bus));
+  txs.push_back(std::move(tx.bus));
+  auto runner = fs::SimRunner::create(*rig.value(), std::move(rxs), std::move(txs));
+  ASSERT_TRUE(runner.ok()) << runner.error();
+  auto& r = *runner.value();
+  r.start();
+  focrt::rt::StopFlag stop;
+  const std::int64_t t0 = focrt::rt::now_ns();
+  std::thread stepper([&] { r.run(stop, [](const fs::ChunkInfo&) {}); });
+
+  focrt::can::Frame q;
+  q.id = 0x8003;  // host 0 -> servo 3, reply requested: above 0x7ff, so an extended frame
+  q.extended = true;
+  q.fd = true;
+  q.len = 3;
+  q.data = {0x11, 0x00, 0x50};
+  int answered = 0;
+  std::int64_t worst_ns = 0;
+  for (int k = 0; k < 40; ++k) {
+    const std::int64_t sent = focrt::rt::now_ns();
+    ASSERT_EQ(host.bus->send(q), focrt::can::Status::kOk);
+    focrt::can::Received got;
+    if (host.bus->receive(got, std::chrono::milliseconds(100)) == focrt::can::Status::kOk &&
+        got.frame.id == 0x0300) {
+      ++answered;
+      worst_ns = std::max(worst_ns, focrt::rt::now_ns() - sent);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  stop.request();
+  stepper.join();
+  r.stop();
+  const double wall_s = static_cast<double>(focrt::rt::now_ns() - t0) * 1e-9;
+  EXPECT_EQ(answered, 40);
+  // Served between PWM periods or at once while idle: far below one 1 ms chunk, even on a loaded machine
+  // (the bound is loose on purpose: scheduling noise of a shared VM, not the design, sets the tail).
+  EXPECT_LT(worst_ns, 20'000'000);
+  const double slipped_s = static_cast<double>(r.stats().slipped_ns) * 1e-9;
+  EXPECT_NEAR(rig.value()->time_s() + slipped_s, wall_s, 0.05);
+  EXPECT_GT(r.stats().chunks, 100u);
+}

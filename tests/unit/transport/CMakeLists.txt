@@ -1,0 +1,3 @@
+focrt_add_gtest(NAME test_transport LABEL unit TIMEOUT 120
+                SOURCES units_test.cpp frames_test.cpp cycle_test.cpp
+                LIBS focrt::transport focrt::sim focrt::alloc_guard)
