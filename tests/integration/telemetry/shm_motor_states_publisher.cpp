@@ -4,6 +4,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -44,10 +45,14 @@ int main(int argc, char** argv) {
   }
   std::int64_t t = now_ns();
   int failures = 0;
+  std::int64_t worst_publish_ns = 0;
+  int late_cycles = 0;  // cycles that started more than 1 ms after their deadline
   for (int k = 1; k <= count; ++k) {
     t += 1'000'000;
     timespec ts{static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    const std::int64_t t0 = now_ns();
+    if (t0 - t > 1'000'000) ++late_cycles;
     const bool ok = pub->publish_with([&](fi::MotorStates& m) {
       m.motor_count = 12;
       m.seq = static_cast<std::uint64_t>(k);
@@ -58,8 +63,14 @@ int main(int argc, char** argv) {
       }
       m.publish_time_ns = now_ns();
     });
+    worst_publish_ns = std::max(worst_publish_ns, now_ns() - t0);
     failures += ok ? 0 : 1;
+    if (k % 500 == 0) {
+      std::printf("PROGRESS %d\n", k);
+      std::fflush(stdout);
+    }
   }
-  std::printf("PUBLISHED %d failures %d\n", count, failures);
+  std::printf("PUBLISHED %d failures %d worst_publish_us %.1f late_cycles %d\n", count, failures,
+              static_cast<double>(worst_publish_ns) * 1e-3, late_cycles);
   return failures == 0 ? 0 : 1;
 }

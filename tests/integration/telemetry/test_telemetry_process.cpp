@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -123,9 +124,16 @@ TEST(TelemetryProcess, BridgesAOneKilohertzShmStreamToADdsSubscriberWholeAndStop
 
   // The shared-memory publisher is a separate process: stopping RouDi signals every process registered with
   // it, and this test process must outlive RouDi.
-  Child pub({FOCRT_SHM_PUBLISHER, robot, std::to_string(kSamples)}, "/tmp/focrt_tel_proc_pub_" + pid);
+  std::vector<std::string> cmd{FOCRT_SHM_PUBLISHER, robot, std::to_string(kSamples)};
+  if (access("/usr/bin/chrt", X_OK) == 0 && std::system("/usr/bin/chrt -f 60 true") == 0) {
+    cmd.insert(cmd.begin(), {"/usr/bin/chrt", "-f", "60"});
+  }
+  Child pub(cmd, "/tmp/focrt_tel_proc_pub_" + pid);
   ASSERT_TRUE(pub.ok());
   EXPECT_EQ(pub.wait_exit(30.0), 0) << pub.output();
+  if (pub.output().find("PUBLISHED") != std::string::npos) {
+    std::printf("[ info ] %s", pub.output().substr(pub.output().find("PUBLISHED")).c_str());
+  }
   EXPECT_EQ(sub.wait_exit(30.0), 0) << sub.output();
   EXPECT_NE(sub.output().find("RESULT received 3000 first 1 last 3000 gaps 0 out_of_order 0 duplicates 0"),
             std::string::npos)
@@ -152,4 +160,36 @@ TEST(TelemetryProcess, RefusesAPriorityAtOrAboveTheRtProcesses) {
   EXPECT_EQ(bridge.wait_exit(10.0), 1) << bridge.output();
   EXPECT_NE(bridge.output().find("not below"), std::string::npos) << bridge.output();
   std::remove(path.c_str());
+}
+
+TEST(TelemetryProcess, KillingItCostsTheShmPublisherNothing) {
+  if (focrt::ipc::roudi_running()) GTEST_SKIP() << "another RouDi runs on this host; this test needs its own";
+  focrt::ipc::RoudiProcess::Options ro;
+  ro.config_file = std::string(FOCRT_SOURCE_DIR) + "/config/roudi.toml";
+  auto roudi = focrt::ipc::RoudiProcess::start(ro);
+  ASSERT_TRUE(roudi.ok()) << roudi.error();
+  const std::string robot = "telkill" + std::to_string(getpid());
+  const std::string deployment = write_deployment(robot);
+  const std::string pid = std::to_string(getpid());
+  Child bridge({FOCRT_TELEMETRY_BINARY, deployment, "--duration", "60"}, "/tmp/focrt_tel_kill_bridge_" + pid);
+  ASSERT_TRUE(bridge.ok());
+  ASSERT_TRUE(bridge.wait_for_text("bridging robot", 15.0)) << bridge.output();
+  // The publisher stands in for an RT process: SCHED_FIFO 60 when this machine allows it (root), so its
+  // timing reflects what the kill does rather than the machine's other load.
+  std::vector<std::string> cmd{FOCRT_SHM_PUBLISHER, robot, "3000"};
+  if (access("/usr/bin/chrt", X_OK) == 0 && std::system("/usr/bin/chrt -f 60 true") == 0) {
+    cmd.insert(cmd.begin(), {"/usr/bin/chrt", "-f", "60"});
+  }
+  Child pub(cmd, "/tmp/focrt_tel_kill_pub_" + pid);
+  ASSERT_TRUE(pub.ok());
+  // Kill the bridge without warning a third of the way into the 3 s stream, while it holds samples.
+  ASSERT_TRUE(pub.wait_for_text("PROGRESS 1000", 15.0)) << pub.output();
+  bridge.signal(SIGKILL);
+  EXPECT_EQ(bridge.wait_exit(5.0), 128 + SIGKILL);
+  EXPECT_EQ(pub.wait_exit(30.0), 0) << pub.output();
+  // Every publish succeeded; the publisher's timing is reported, not judged (a shared 2-core machine).
+  EXPECT_NE(pub.output().find("PUBLISHED 3000 failures 0"), std::string::npos) << pub.output();
+  std::printf("[ info ] %s", pub.output().substr(pub.output().find("PUBLISHED")).c_str());
+  std::remove(deployment.c_str());
+  EXPECT_TRUE(roudi->stop());
 }
