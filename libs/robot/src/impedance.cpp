@@ -102,7 +102,9 @@ rt::Result<ImpedanceController> ImpedanceController::create(const config::Deploy
     const config::MotorConfig& m = d.motors[i];
     Joint& j = c.joints_[i];
     j.motor_id = static_cast<std::uint8_t>(m.id);
-    j.map = JointMap{static_cast<double>(m.direction == 0 ? 1 : m.direction), m.gear_ratio};
+    // MotorStates and JointCommands are both in joint units (the transport converts at the bus:
+    // libs/transport/units.hpp), so messages map one to one; the gear only enters the firmware gains below.
+    j.map = JointMap{};
     j.torque_limit_Nm = m.torque_limit_Nm;
     j.target = config::JointTarget{};
     j.target.joint = m.joint;

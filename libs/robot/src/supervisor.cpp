@@ -137,7 +137,10 @@ rt::Result<Supervisor> Supervisor::create(const config::Deployment& d, double ra
     Motor& mo = s.motors_[i];
     MotorLimits& l = mo.limits;
     l.id = static_cast<std::uint8_t>(m.id);
-    l.map = JointMap{static_cast<double>(m.direction == 0 ? 1 : m.direction), m.gear_ratio};
+    // MotorStates and MotorCommands are in joint units (the transport converts at the bus:
+    // libs/transport/units.hpp): messages map one to one; the gear enters only the current → torque limit.
+    l.map = JointMap{};
+    l.gear_ratio = m.gear_ratio;
     l.position_min_rad = m.position_min_rad;
     l.position_max_rad = m.position_max_rad;
     l.velocity_limit_rad_s = m.velocity_limit_rad_s;
@@ -167,7 +170,7 @@ double Supervisor::torque_limit_now_Nm(std::size_t i) const noexcept {
   const Motor& m = motors_[i];
   const MotorLimits& l = m.limits;
   // The q-current limit at the motor, seen at the joint through the gear.
-  double lim = std::min(l.torque_limit_Nm, l.kt_Nm_A * l.current_limit_A * l.map.gear_ratio);
+  double lim = std::min(l.torque_limit_Nm, l.kt_Nm_A * l.current_limit_A * l.gear_ratio);
   if (thermal_enabled_) lim *= m.thermal.derate_scale();
   return std::max(lim, 0.0);
 }
@@ -361,13 +364,13 @@ void Supervisor::vet(const interfaces::JointCommands& cmds, interfaces::MotorCom
     bool limited = false;
     double tau_lim = torque_limit_now_Nm(i);
     const double deploy_and_current =
-        std::min(l.torque_limit_Nm, l.kt_Nm_A * l.current_limit_A * l.map.gear_ratio);
+        std::min(l.torque_limit_Nm, l.kt_Nm_A * l.current_limit_A * l.gear_ratio);
     if (jc->max_torque_Nm > 0.0) tau_lim = std::min(tau_lim, jc->max_torque_Nm);
     const double tau = std::clamp(jc->feedforward_torque_Nm, -tau_lim, tau_lim);
     if (tau != jc->feedforward_torque_Nm) {
       limited = true;
       m.flags |= interfaces::kFlagTorqueLimited;
-      if (l.kt_Nm_A * l.current_limit_A * l.map.gear_ratio < l.torque_limit_Nm &&
+      if (l.kt_Nm_A * l.current_limit_A * l.gear_ratio < l.torque_limit_Nm &&
           std::abs(jc->feedforward_torque_Nm) > deploy_and_current) {
         m.flags |= interfaces::kFlagCurrentLimited;
       }

@@ -32,7 +32,7 @@ TEST(RobotImpedance, JointLawIsSpringDamperAroundTheSineReference) {
   EXPECT_NEAR(out.joints[0].feedforward_torque_Nm, std::clamp(expected, -0.5, 0.5), 1e-9);
 }
 
-TEST(RobotImpedance, JointLawWorksInJointSpaceThroughDirectionAndGear) {
+TEST(RobotImpedance, StatesAndCommandsAreInJointUnitsWhateverTheGearAndDirection) {
   auto d = load("sim_single_motor.yaml");
   d.motors[0].direction = -1;
   d.motors[0].gear_ratio = 6.0;
@@ -42,8 +42,8 @@ TEST(RobotImpedance, JointLawWorksInJointSpaceThroughDirectionAndGear) {
   auto c = fr::ImpedanceController::create(d);
   ASSERT_TRUE(c.ok());
   fi::JointCommands out;
-  // Motor at -0.6 rad through direction -1 and gear 6: the joint is at +0.1 rad.
-  c->update(states(d, 1, 0, {-0.6}), out);
+  // The transport already converted to joint units (libs/transport/units.hpp): 0.1 rad is the joint angle.
+  c->update(states(d, 1, 0, {0.1}), out);
   EXPECT_NEAR(out.joints[0].position_rad, 0.1, 1e-12);
   EXPECT_NEAR(out.joints[0].feedforward_torque_Nm, 1.0 * (0.2 - 0.1), 1e-12);
 }

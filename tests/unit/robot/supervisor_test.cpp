@@ -132,15 +132,19 @@ TEST(RobotSupervisor, CurrentLimitCapsTorqueThroughTheTorqueConstant) {
   EXPECT_NEAR(r.out.motors[0].feedforward_torque_Nm, 2.0 * kt, 1e-6);
 }
 
-TEST(RobotSupervisor, TorqueIsMappedToTheMotorThroughDirectionAndGear) {
+TEST(RobotSupervisor, CommandsStayInJointUnitsAndTheGearMultipliesTheCurrentLimit) {
   auto d = load("sim_leg.yaml");
   d.motors[1].direction = -1;
   d.motors[1].gear_ratio = 4.0;
   d.motors[1].torque_limit_Nm = 6.0;
-  d.motors[1].current_limit_A = 100.0;
+  d.motors[1].current_limit_A = 10.0;
   Running r(d);
-  r.cycle({0.0, 2.0});
-  EXPECT_NEAR(r.out.motors[1].feedforward_torque_Nm, -0.5, 1e-12);
+  r.cycle({0.0, 0.5});
+  EXPECT_NEAR(r.out.motors[1].feedforward_torque_Nm, 0.5, 1e-12);  // joint units in, joint units out
+  // 10 A through Kt_q of the x4114 class and a 4:1 gear at the joint.
+  const double kt = std::sqrt(3.0) / 2.0 * 60.0 / (2 * std::numbers::pi * 340.0);
+  r.cycle({0.0, 5.0});
+  EXPECT_NEAR(r.out.motors[1].feedforward_torque_Nm, 10.0 * kt * 4.0, 1e-6);
 }
 
 TEST(RobotSupervisor, PositionCommandsAreClampedIntoTheJointRangeAndGainsIntoUnity) {

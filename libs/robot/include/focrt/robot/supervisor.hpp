@@ -1,14 +1,15 @@
 // The safety logic of focrt-supervisor, the only source of MotorCommands. State machine
 //   boot → configuring (push each motor's firmware keys, read them back) → armed → running → fault → safe
-// and, every cycle, the vetting of the controller's JointCommands: joint → motor mapping (direction, gear),
-// torque limit (deployment torque_limit_Nm, the q-current limit through the torque constant, the host
-// thermal model's derating), position clamp into [min, max], velocity clamp, gain scales clamped to [0, 1]
-// (the firmware's configured gains are the stiffest the supervisor lets through), and the firmware watchdog
-// timeout on every command. It reacts to a motor fault (→ safe, naming the motor and its code), a stale
-// motor, a measured velocity or position outside its hard limit, the thermal model, and a missing or late
-// controller (heartbeat age counted in cycles of MotorStates), by commanding the configured safe action:
-// stop (freewheel, mode 0) or damp (position mode, kp_scale 0, kd_scale = damping_kd_scale). Faults latch
-// until restart. Nothing reaches a motor that this class has not checked; every output is finite.
+// and, every cycle, the vetting of the controller's JointCommands (joint units, like MotorStates and
+// MotorCommands: the transport converts at the bus): torque limit (deployment torque_limit_Nm, the q-current
+// limit through the torque constant, the host thermal model's derating), position clamp into [min, max],
+// velocity clamp, gain scales clamped to [0, 1] (the firmware's configured gains are the stiffest the
+// supervisor lets through), and the firmware watchdog timeout on every command. It reacts to a motor fault (→
+// safe, naming the motor and its code), a stale motor, a measured velocity or position outside its hard
+// limit, the thermal model, and a missing or late controller (heartbeat age counted in cycles of
+// MotorStates), by commanding the configured safe action: stop (freewheel, mode 0) or damp (position mode,
+// kp_scale 0, kd_scale = damping_kd_scale). Faults latch until restart. Nothing reaches a motor that this
+// class has not checked; every output is finite.
 //
 // create() and the ConfigPusher are not RT (strings); on_* and fill_status are RT: no allocation, no
 // syscalls, fixed arrays.
@@ -89,7 +90,8 @@ class Supervisor {
  public:
   struct MotorLimits {
     std::uint8_t id = 0;
-    JointMap map;
+    JointMap map;  // message ↔ joint (identity: messages are in joint units)
+    double gear_ratio = 1.0;
     double position_min_rad = 0.0;  // joint
     double position_max_rad = 0.0;
     double velocity_limit_rad_s = 0.0;
