@@ -128,7 +128,7 @@ class Servo {
       }
       if (encoder_ok) {
         const T sign = d.invert ? T(-1) : T(1);
-        const T e = d.pole_pairs_f * sign * (pll_.counts_to_rev(enc.count) - d.encoder_offset_rev);
+        const T e = d.pole_pairs_f * sign * (pll_.measured_fraction_rev() - d.encoder_offset_rev);
         theta_e_rad_ = foc::kTwoPi<T> * (e - control::floor_small(e));
       }
     } else {
@@ -184,9 +184,11 @@ class Servo {
     }
 
     // Current limit: the I²t budget, derated by the worse of the thermal model and the measured temperature.
-    const T derate = control::min_of(
-        po.model_derate,
-        foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C));
+    const T measured_derate =
+        adc.temperature_C <= d.derate_temperature_C
+            ? T(1)
+            : foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C);
+    const T derate = control::min_of(po.model_derate, measured_derate);
     s_.current_limit_A = po.current_limit_A * derate;
     s_.limit = derate < T(1) ? Limit::kMotorTemperature : Limit::kNone;
     i_ref_ = {T(0), T(0)};

@@ -29,6 +29,7 @@ class EncoderPll {
   // Start at a measured count with zero velocity (first valid sample).
   void reset(uint32_t count) {
     frac_rev_ = T(count % cpr_) * inv_cpr_;
+    measured_rev_ = frac_rev_;
     turns_ = 0;
     velocity_rev_s_ = T(0);
   }
@@ -39,6 +40,7 @@ class EncoderPll {
   // RT: one update with a new count; returns the innovation in rev, within [−0.5, 0.5).
   T isr_update(uint32_t count) {
     const T meas = T(count % cpr_) * inv_cpr_;
+    measured_rev_ = meas;
     frac_rev_ += velocity_rev_s_ * dt_s_;
     const T err = wrap_half(meas - frac_rev_);
     frac_rev_ += kp_dt_ * err;
@@ -60,6 +62,8 @@ class EncoderPll {
   int32_t turns() const { return turns_; }
   T velocity_rev_s() const { return velocity_rev_s_; }
   T counts_to_rev(uint32_t count) const { return T(count % cpr_) * inv_cpr_; }
+  // The last count given to reset() / isr_update(), in [0, 1) rev (unfiltered).
+  T measured_fraction_rev() const { return measured_rev_; }
 
   static T wrap_half(T x) { return wrap_half_small(x); }
   static T wrap01(T x) { return x - floor_small(x); }
@@ -71,6 +75,7 @@ class EncoderPll {
   T ki_dt_ = T(0);
   T dt_s_ = T(0);
   T frac_rev_ = T(0);
+  T measured_rev_ = T(0);
   int32_t turns_ = 0;
   T velocity_rev_s_ = T(0);
 };
