@@ -71,7 +71,9 @@ rt::Result<std::vector<ChildSpec>> plan_stack(const config::Deployment& d, const
       missing += (missing.empty() ? "" : ", ") + name;
       continue;
     }
-    c.args = {"--deployment", o.deployment_path};
+    // focrt-telemetry takes the deployment as its positional argument; the RT processes as --deployment.
+    c.args = name == "focrt-telemetry" ? std::vector<std::string>{o.deployment_path}
+                                       : std::vector<std::string>{"--deployment", o.deployment_path};
     if (name == "focrt-motor-sim")
       c.args.insert(c.args.end(), o.extra_args_motor_sim.begin(), o.extra_args_motor_sim.end());
     if (!o.log_dir.empty()) c.log_path = o.log_dir + "/" + name + ".log";
