@@ -175,9 +175,8 @@ ServoCommand<double> watched_current(double timeout_s) {
   return c;
 }
 
-TEST(SilWatchdog, MissingCommandsWithFreewheelTimeoutModeTurnTheGatesOff) {
-  auto rig = x4114_rig<double>();
-  rig.servo.timeout_mode = 0;
+TEST(SilWatchdog, MissingCurrentCommandsTurnTheGatesOffWithinOneMillisecondOfTheTimeout) {
+  auto rig = x4114_rig<double>();  // defaults: servo.timeout_mode = 12, which damps only position modes
   auto sil = make(rig);
   sil->command(watched_current(-1.0));  // servo.default_timeout_s = 0.1 s
   const int timeout_periods = int(0.1 * 40000);
@@ -218,6 +217,26 @@ TEST(SilWatchdog, PositionModeTimeoutDampsMotion) {
   sil->run_for(0.3);
   EXPECT_LT(std::fabs(sil->true_velocity_rev_s()), 0.2);  // the damper stopped it
   EXPECT_EQ(sil->hal().applied_gates(), Gates::kOn);      // damping, not freewheel
+}
+
+TEST(SilWatchdog, PositionModeTimeoutFreewheelsWhenConfiguredTo) {
+  auto rig = x4114_rig<double>();
+  rig.servo.timeout_mode = 0;
+  auto sil = make(rig);
+  auto cmd = position_cmd(0.2, 0.0);
+  cmd.watchdog_timeout_s = 0.05;
+  sil->command(cmd);
+  const int timeout_periods = int(0.05 * 40000);
+  sil->run(uint32_t(timeout_periods - 5));
+  ASSERT_EQ(sil->hal().applied_gates(), Gates::kOn);
+  int off_at = -1;
+  for (int n = timeout_periods - 5; n < timeout_periods + 100 && off_at < 0; ++n) {
+    sil->step();
+    if (sil->hal().applied_gates() == Gates::kOff) off_at = n + 1;
+  }
+  ASSERT_GT(off_at, 0);
+  EXPECT_LE(off_at, timeout_periods + kOneMsPeriods);
+  EXPECT_EQ(sil->status().mode, Mode::kPositionTimeout);
 }
 
 TEST(SilWatchdog, CommandsArrivingInTimeKeepTheModeRunning) {

@@ -178,6 +178,10 @@ class Servo {
     if (watchdog_periods_ != 0 && (s_.mode == Mode::kCurrent || s_.mode == Mode::kVoltageDq ||
                                    s_.mode == Mode::kPosition || s_.mode == Mode::kZeroVelocity)) {
       if (s_.isr_count - last_command_isr_ > watchdog_periods_) {
+        // Position-family modes damp as moteus does (servo.timeout_mode); a host that stopped sending raw
+        // current or voltage commands gets the seed's reaction, gates off.
+        timeout_freewheel_ = !(s_.mode == Mode::kPosition || s_.mode == Mode::kZeroVelocity) ||
+                             d.timeout_behaviour == TimeoutBehaviour::kFreewheel;
         s_.mode = Mode::kPositionTimeout;
         law_.reset();
       }
@@ -222,7 +226,7 @@ class Servo {
       case Mode::kPosition:
       case Mode::kZeroVelocity:
       case Mode::kPositionTimeout: {
-        if (s_.mode == Mode::kPositionTimeout && d.timeout_behaviour == TimeoutBehaviour::kFreewheel) {
+        if (s_.mode == Mode::kPositionTimeout && timeout_freewheel_) {
           gates_off();
           break;
         }
@@ -453,6 +457,7 @@ class Servo {
   Gates gates_ = Gates::kOff;
   std::uint32_t last_command_isr_ = 0;
   std::uint32_t watchdog_periods_ = 0;
+  bool timeout_freewheel_ = false;  // what mode 11 does this time: gates off, or damping
   T theta_e_rad_ = T(0);
   foc::SinCos<T> sc_{T(0), T(1)};
   foc::Dq<T> i_meas_{};
