@@ -1,4 +1,4 @@
-// focrt-telemetry DEPLOYMENT.yaml [--duration S] [--queue N] [--verbose]
+// focrt-telemetry DEPLOYMENT.yaml | --deployment DEPLOYMENT.yaml  [--duration S] [--queue N] [--verbose]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
       opt.duration_s = std::atof(argv[++i]);
     } else if (a == "--queue" && i + 1 < argc) {
       opt.queue_capacity = std::strtoull(argv[++i], nullptr, 10);
+    } else if (a == "--deployment" && i + 1 < argc) {  // the RT processes' spelling, accepted too
+      deployment = argv[++i];
     } else if (a == "--verbose") {
       opt.verbose = true;
     } else if (deployment.empty() && !a.empty() && a[0] != '-') {
@@ -25,7 +27,10 @@ int main(int argc, char** argv) {
     }
   }
   if (deployment.empty()) {
-    std::fprintf(stderr, "usage: focrt-telemetry DEPLOYMENT.yaml [--duration S] [--queue N] [--verbose]\n");
+    std::fprintf(
+        stderr,
+        "usage: focrt-telemetry DEPLOYMENT.yaml | --deployment DEPLOYMENT.yaml  [--duration S] [--queue N] "
+        "[--verbose]\n");
     return 2;
   }
   auto d = focrt::config::load_deployment(deployment);

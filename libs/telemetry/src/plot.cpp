@@ -24,6 +24,7 @@ struct Histogram {
   std::vector<std::uint64_t> counts;
   double p50_us = 0.0, p99_us = 0.0, max_us = 0.0;
   double x_lo_us = 0.1, x_hi_us = 1.0;
+  bool log_x = true;
   std::size_t n = 0;
 };
 
@@ -36,7 +37,7 @@ double percentile(std::vector<double> v, double q) {
 
 // Log-spaced bins (8 per decade) from just below the smallest to just above the largest value: latencies
 // span microseconds to milliseconds, and a linear axis hides either the body or the tail. Values <= 0
-// (clock granularity) count in the first bin.
+// (clock granularity) count in the first bin. Data spanning less than a factor 20 gets linear bins.
 Histogram histogram(const std::vector<double>& values_us) {
   Histogram h;
   h.n = values_us.size();
@@ -47,6 +48,24 @@ Histogram histogram(const std::vector<double>& values_us) {
   double min_pos = h.max_us > 0.0 ? h.max_us : 1.0;
   for (double v : values_us) {
     if (v > 0.0) min_pos = std::min(min_pos, v);
+  }
+  h.log_x = h.max_us / min_pos > 20.0;
+  if (!h.log_x) {
+    // Less than ~1.3 decades: linear bins read better (a log axis would show a single tick label).
+    constexpr int kBins = 40;
+    const double lo = std::min(0.0, *std::min_element(values_us.begin(), values_us.end()));
+    const double width = std::max(h.max_us - lo, 1e-3) / kBins;
+    for (int i = 0; i < kBins; ++i) {
+      h.lo_us.push_back(lo + i * width);
+      h.hi_us.push_back(lo + (i + 1) * width);
+    }
+    h.counts.assign(kBins, 0);
+    for (double v : values_us) {
+      ++h.counts[static_cast<std::size_t>(std::clamp(static_cast<int>((v - lo) / width), 0, kBins - 1))];
+    }
+    h.x_lo_us = h.lo_us.front();
+    h.x_hi_us = h.hi_us.back();
+    return h;
   }
   constexpr double kPerDecade = 8.0;
   const double first = std::floor(std::log10(min_pos) * kPerDecade) / kPerDecade;
@@ -224,7 +243,7 @@ int run_plot(const PlotOptions& opt, std::vector<std::string>* written) {
      << gp_string(latency_out) << "\n";
   gp << "set multiplot layout " << panels.size() << ",1 title " << gp_string("Latency — " + robot)
      << " font ',13'\n";
-  gp << "set xlabel 'latency [us] (log scale)'\nset ylabel 'samples'\nset logscale x\n";
+  gp << "set ylabel 'samples'\n";
   gp << "set style fill solid 0.6 border -1\nset key off\n";
   for (auto& p : panels) {
     std::ofstream f(tmp / p.file);
@@ -238,9 +257,14 @@ int run_plot(const PlotOptions& opt, std::vector<std::string>* written) {
     std::snprintf(stats, sizeof stats, "  (n = %zu, p50 %.1f us, p99 %.1f us, max %.1f us)", p.h.n,
                   p.h.p50_us, p.h.p99_us, p.h.max_us);
     gp << "set title " << gp_string(p.title + stats) << "\n";
+    if (p.h.log_x) {
+      gp << "set logscale x\nset xlabel 'latency [us] (log scale)'\n";
+    } else {
+      gp << "unset logscale x\nset xlabel 'latency [us]'\n";
+    }
     if (p.h.n == 0) {
       gp << "unset logscale x\nset label 1 'no samples' at graph 0.5, graph 0.5 center\n"
-         << "plot [0:1] [0:1] NaN notitle\nunset label 1\nset logscale x\n";
+         << "plot [0:1] [0:1] NaN notitle\nunset label 1\n";
     } else {
       gp << "set xrange [" << p.h.x_lo_us << ":" << p.h.x_hi_us << "]\nset yrange [0:*]\n";
       gp << "plot " << gp_string((tmp / p.file).string())
@@ -254,8 +278,17 @@ int run_plot(const PlotOptions& opt, std::vector<std::string>* written) {
     std::ofstream s(script);
     s << gp.str();
   }
-  const std::string cmd = quote(opt.gnuplot) + " " + quote(script.string()) + " 2>&1";
+  // gnuplot's warnings (e.g. "empty y range" for a motor that held still) go to a log shown only on failure.
+  const fs::path gp_log = tmp / "gnuplot.log";
+  const std::string cmd =
+      quote(opt.gnuplot) + " " + quote(script.string()) + " >" + quote(gp_log.string()) + " 2>&1";
   const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::ifstream l(gp_log);
+    std::stringstream text;
+    text << l.rdbuf();
+    std::fprintf(stderr, "%s", text.str().c_str());
+  }
   std::error_code ec;
   fs::remove_all(tmp, ec);
   if (rc != 0) {
