@@ -90,7 +90,9 @@ WireFormat compact_wire_format() {
   f.current.q_current = Resolution::kInt16;
   f.current.d_current = Resolution::kInt16;
   protocol::QueryFormat& q = f.query;
-  // Two read runs: 0x000..0x005 (mode .. d current) and 0x00a..0x00f (motor temperature .. fault).
+  // Three read runs: 0x000..0x005 (mode .. d current), 0x00a (motor temperature), 0x00d..0x00f (voltage,
+  // board temperature, fault). Trajectory-complete and home state are not asked: nothing on the host uses
+  // them, and focrt firmware has no home state (it would answer with a read error, 3 bytes per reply).
   q.mode = Resolution::kInt16;
   q.position = Resolution::kInt16;
   q.velocity = Resolution::kInt16;
@@ -100,8 +102,8 @@ WireFormat compact_wire_format() {
   q.abs_position = Resolution::kIgnore;
   q.power = Resolution::kIgnore;
   q.motor_temperature = Resolution::kInt16;
-  q.trajectory_complete = Resolution::kInt16;
-  q.home_state = Resolution::kInt16;
+  q.trajectory_complete = Resolution::kIgnore;
+  q.home_state = Resolution::kIgnore;
   q.voltage = Resolution::kInt16;
   q.temperature = Resolution::kInt16;
   q.fault = Resolution::kInt16;
@@ -118,8 +120,8 @@ WireFormat float_wire_format() {
   q.q_current = Resolution::kFloat;
   q.d_current = Resolution::kFloat;
   q.motor_temperature = Resolution::kFloat;
-  q.trajectory_complete = Resolution::kFloat;
-  q.home_state = Resolution::kFloat;
+  q.trajectory_complete = Resolution::kIgnore;
+  q.home_state = Resolution::kIgnore;
   q.voltage = Resolution::kFloat;
   q.temperature = Resolution::kFloat;
   q.fault = Resolution::kFloat;

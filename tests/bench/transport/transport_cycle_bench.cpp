@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "focrt/can/bit_timing.hpp"
@@ -19,6 +20,7 @@
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/latency_histogram.hpp"
 #include "focrt/rt/periodic_loop.hpp"
+#include "focrt/rt/process_setup.hpp"
 #include "focrt/sim/sim_runner.hpp"
 #include "focrt/transport/cycle.hpp"
 
@@ -27,7 +29,9 @@ namespace ft = focrt::transport;
 namespace fs = focrt::sim;
 namespace fc = focrt::can;
 
-int main() {
+int main(int argc, char** argv) {
+  // The reply deadline after the cycle start (focrt-can-transport's default: 0.6 of the period).
+  const std::int64_t deadline_ns = argc > 1 ? std::atoll(argv[1]) * 1000 : 600'000;
   constexpr int kBuses = 2, kPerBus = 6, kCycles = 3000;
   const fc::BitTiming timing{1'000'000, 5'000'000};
   std::vector<std::unique_ptr<fc::SimBus>> host;
@@ -72,9 +76,24 @@ int main() {
   }
   auto& r = *runner.value();
   auto& t = *cycle;
-  r.start();
+  // The process table's scheduling: the simulated controllers FIFO 65 on CPU 0 (their receivers inherit it),
+  // the transport FIFO 80 on CPU 1; without RT permission both fall back to SCHED_OTHER (reported).
+  auto rt_for = [](const char* name, int prio, int cpu) {
+    focrt::rt::RtConfig c;
+    c.process_name = name;
+    c.priority = prio;
+    c.cpu = cpu;
+    c.allow_non_rt = true;
+    return focrt::rt::setup_realtime(c);
+  };
   focrt::rt::StopFlag stop;
-  std::thread stepper([&] { r.run(stop, [](const fs::ChunkInfo&) {}); });
+  bool sim_rt = false;
+  std::thread stepper([&] {
+    sim_rt = rt_for("bench motor sim", 65, 0).realtime;
+    r.start();
+    r.run(stop, [](const fs::ChunkInfo&) {});
+  });
+  const bool transport_rt = rt_for("bench transport", 80, 1).realtime;
 
   // One stance command per motor, a new sample every cycle (as the supervisor would publish).
   fi::MotorCommands cmds;
@@ -103,7 +122,7 @@ int main() {
     t.offer_commands(cmds);
     const std::int64_t start = focrt::rt::now_ns();
     t.begin_cycle(start);
-    if (!t.collect_replies(info.release_ns + 900'000)) ++incomplete;
+    if (!t.collect_replies(info.release_ns + deadline_ns)) ++incomplete;
     collect.record(focrt::rt::now_ns() - start);
     t.finish_cycle(states, focrt::rt::now_ns());
     return ++n < kCycles;
@@ -112,16 +131,20 @@ int main() {
   stepper.join();
   r.stop();
 
-  std::printf("transport cycle, 12 motors on 2 simulated CAN-FD buses (1/5 Mbit/s), %d cycles at 1 kHz:\n",
-              n);
   std::printf(
-      "  cycle start -> all 12 replies collected: p50 %lld us  p99 %lld us  max %lld us; incomplete cycles "
+      "transport cycle, 12 motors on 2 simulated CAN-FD buses (1/5 Mbit/s), %d cycles at 1 kHz "
+      "(transport %s, simulated controllers %s):\n",
+      n, transport_rt ? "SCHED_FIFO 80 CPU 1" : "SCHED_OTHER",
+      sim_rt ? "SCHED_FIFO 65 CPU 0" : "SCHED_OTHER");
+  std::printf(
+      "  cycle start -> all 12 replies collected (deadline %lld us): p50 %lld us  p99 %lld us  max %lld us; "
+      "incomplete cycles "
       "%llu; "
-      "missed replies %llu; overruns %llu\n",
-      static_cast<long long>(collect.percentile_ns(0.5) / 1000),
+      "missed replies %llu of %d; overruns %llu\n",
+      static_cast<long long>(deadline_ns / 1000), static_cast<long long>(collect.percentile_ns(0.5) / 1000),
       static_cast<long long>(collect.percentile_ns(0.99) / 1000),
       static_cast<long long>(collect.max_ns() / 1000), static_cast<unsigned long long>(incomplete),
-      static_cast<unsigned long long>(t.counters().missed_replies),
+      static_cast<unsigned long long>(t.counters().missed_replies), 12 * n,
       static_cast<unsigned long long>(loop.counters().overruns));
   // The frames of one cycle on one bus, rebuilt exactly as the transport builds them and as a controller
   // answers (the reply to the query of the compact format).
@@ -150,6 +173,12 @@ int main() {
         "  bus %d: %.2f frames/cycle; SimBus timing model %.1f us/cycle; CAN-FD bound for the same frames "
         "%.1f us (exact bits %.1f us) = %.0f %% of the 1 ms period\n",
         b, frames, busy_us, bound_us, exact_us, bound_us / 10.0);
+  }
+  // What the same frames need on a real bus with fewer motors per bus (the cycle must fit the period).
+  for (const int per_bus : {3, 4, 6}) {
+    std::printf("  %d motors per bus: exact %.0f us, worst-case bound %.0f us per cycle\n", per_bus,
+                per_bus * static_cast<double>(exact(request) + exact(*reply)) / 1000.0,
+                per_bus * static_cast<double>(bound(request) + bound(*reply)) / 1000.0);
   }
   std::printf(
       "  simulation: behind real time p50 %lld us p99 %lld us max %lld us, late chunks %llu of %llu, "

@@ -70,7 +70,7 @@ TEST(TransportFrames, PositionCommandAndQueryFitOneCompactFrameOf32Bytes) {
   EXPECT_EQ(f.id, 0x8003u);  // host 0 -> servo 3, reply requested
   EXPECT_TRUE(f.fd);
   EXPECT_EQ(written(f, fp::reg::kMode), 10.0);
-  EXPECT_EQ(reads(f), 12);  // 0x000..0x005 and 0x00a..0x00f
+  EXPECT_EQ(reads(f), 10);  // 0x000..0x005, 0x00a, 0x00d..0x00f
 }
 
 TEST(TransportFrames, PositionCommandIsSentInControllerUnits) {
@@ -93,7 +93,7 @@ TEST(TransportFrames, QueryOnlyFrameWritesNothing) {
   focrt::can::Frame f;
   ASSERT_TRUE(ft::build_cycle_frame(nullptr, {1, 1.0}, 0, 7, ft::compact_wire_format(), f));
   EXPECT_FALSE(written(f, fp::reg::kMode).has_value());
-  EXPECT_EQ(reads(f), 12);
+  EXPECT_EQ(reads(f), 10);
 }
 
 TEST(TransportFrames, ScalesAboveOneTravelAsFloatInsteadOfClipping) {
@@ -121,7 +121,7 @@ TEST(TransportFrames, UnsupportedModeFallsBackToQueryOnly) {
   c.mode = fi::MotorMode::kPwm;
   EXPECT_FALSE(ft::build_cycle_frame(&c, {1, 1.0}, 0, 3, ft::compact_wire_format(), f));
   EXPECT_FALSE(written(f, fp::reg::kMode).has_value());
-  EXPECT_EQ(reads(f), 12);
+  EXPECT_EQ(reads(f), 10);
 }
 
 TEST(TransportFrames, CurrentCommandIsNotScaledByTheGear) {
