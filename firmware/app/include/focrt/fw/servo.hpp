@@ -248,6 +248,7 @@ class Servo {
     current_loop_.reset(integ);  // a gain change is bumpless
     fw_.configure(d.field_weakening);
     pll_.configure(d.encoder_cpr, d.encoder_pll_filter_Hz, d.ts_s);
+    traj_.set_limits(limits_, d.ts_s);
   }
 
   void push_poll_output() {
@@ -303,6 +304,7 @@ class Servo {
           std::isnan(cmd.velocity_limit_rev_s) ? d.default_velocity_limit_rev_s : cmd.velocity_limit_rev_s;
       limits_.max_acceleration_rev_s2 =
           std::isnan(cmd.accel_limit_rev_s2) ? d.default_accel_limit_rev_s2 : cmd.accel_limit_rev_s2;
+      traj_.set_limits(limits_, d.ts_s);
     } else if (s_.mode == Mode::kZeroVelocity && prev != Mode::kZeroVelocity) {
       law_.reset();
     }
@@ -317,7 +319,7 @@ class Servo {
     control::PositionGains<T> g = d.position_gains;
     if (s_.mode == Mode::kPosition) {
       if (target_position_finite_) target_position_.add(target_velocity_rev_s_ * d.ts_s);
-      const auto& sp = traj_.isr_update(target_position_.sum, target_velocity_rev_s_, limits_, d.ts_s);
+      const auto& sp = traj_.isr_update(target_position_.sum, target_velocity_rev_s_);
       in.position_cmd_rev = sp.position_rev;
       in.velocity_cmd_rev_s = sp.velocity_rev_s;
       in.feedforward_Nm = cmd.feedforward_Nm;

@@ -41,8 +41,27 @@ class TrajectoryLimiter {
   const TrajectorySetpoint<T>& isr_update(T target_position_rev, T target_velocity_rev_s,
                                           const TrajectoryLimits<T>& lim, T dt_s) {
     if (!(lim.max_acceleration_rev_s2 == c_.a_max && lim.max_velocity_rev_s == c_.v_max && dt_s == c_.dt)) {
-      refresh(lim, dt_s);
+      set_limits(lim, dt_s);
     }
+    return isr_update(target_position_rev, target_velocity_rev_s);
+  }
+
+  // Limits and period for the two-argument isr_update(); call when they change (a new command), not
+  // every period.
+  void set_limits(const TrajectoryLimits<T>& lim, T dt_s) {
+    c_.a_max = lim.max_acceleration_rev_s2;
+    c_.v_max = lim.max_velocity_rev_s;
+    c_.dt = dt_s;
+    c_.a_step = c_.a_max * dt_s;
+    c_.capture = capture_distance(c_.a_max, c_.v_max, dt_s);
+    c_.inv_dt = T(1) / dt_s;
+    c_.a_finite = std::isfinite(c_.a_max);
+    c_.unlimited = !c_.a_finite && !std::isfinite(c_.v_max);
+  }
+
+  // RT: one step with the limits last given to set_limits().
+  const TrajectorySetpoint<T>& isr_update(T target_position_rev, T target_velocity_rev_s) {
+    const T dt_s = c_.dt;
     const T a_max = c_.a_max;
     const T v_max = c_.v_max;
     const T v_target = max_of(-v_max, min_of(v_max, target_velocity_rev_s));
@@ -129,16 +148,6 @@ class TrajectoryLimiter {
     bool a_finite = false;
     bool unlimited = false;
   };
-  void refresh(const TrajectoryLimits<T>& lim, T dt_s) {
-    c_.a_max = lim.max_acceleration_rev_s2;
-    c_.v_max = lim.max_velocity_rev_s;
-    c_.dt = dt_s;
-    c_.a_step = c_.a_max * dt_s;
-    c_.capture = capture_distance(c_.a_max, c_.v_max, dt_s);
-    c_.inv_dt = T(1) / dt_s;
-    c_.a_finite = std::isfinite(c_.a_max);
-    c_.unlimited = !c_.a_finite && !std::isfinite(c_.v_max);
-  }
 
   TrajectorySetpoint<T> sp_{};
   CompensatedSum<T> pos_{};  // the setpoint position, integrated without losing small increments
