@@ -10,3 +10,7 @@ focrt_add_gtest(NAME test_telemetry_qos LABEL unit TIMEOUT 60
 focrt_add_gtest(NAME test_telemetry_bridge LABEL unit TIMEOUT 60
   SOURCES test_bridge.cpp
   LIBS focrt::telemetry)
+focrt_add_gtest(NAME test_telemetry_deployment LABEL unit
+  SOURCES test_deployment.cpp
+  LIBS focrt::telemetry)
+target_compile_definitions(test_telemetry_deployment PRIVATE FOCRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
