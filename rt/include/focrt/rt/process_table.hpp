@@ -41,9 +41,10 @@ inline constexpr std::array<ProcessRtSpec, 6> kProcessTable{{
     {"focrt-motor-sim", SchedPolicy::kFifo, 65, 0, 1000.0, false,
      "Stands in for the motor controllers' own MCUs, which never share a CPU with the host stack: its own "
      "core (CPU 0), FIFO so simulated firmware time tracks real time."},
-    {"focrt-telemetry", SchedPolicy::kOther, 0, 0, 100.0, false,
-     "Best effort by design: SCHED_OTHER on the non-RT core, discard-oldest queues, so it can never slow "
-     "the RT processes."},
+    {"focrt-telemetry", SchedPolicy::kOther, 0, 0, 1000.0, true,
+     "Best effort by design: SCHED_OTHER on the non-RT core, wakes on the shared-memory topics it bridges "
+     "(50 ms wait slices) and publishes DDS at each topic's configured rate; discard-oldest queues, so it "
+     "can never slow the RT processes."},
     {"iox-roudi", SchedPolicy::kOther, 0, 0, 0.0, false,
      "Discovery and monitoring only, not on the data path (zero-copy transfers bypass it)."},
 }};
