@@ -138,3 +138,26 @@ TEST(SimRig, RejectsARateThatIsNotWholePeriodsPerMillisecond) {
   c.pwm_rate_Hz = 33333.0;
   EXPECT_FALSE(fs::SimRig::create(c).ok());
 }
+
+TEST(SimRig, PrescribedRotorCouplingNeitherCreatesNorDestroysEnergy) {
+  // Frictionless rotors and joints, gates off: the only energy store is the leg (+ reflected rotor inertia),
+  // so a free swing must keep its energy; the coupling's one approximation (τ_e held over a period) is zero
+  // here, and any error of the rotor prescription would show as a drift.
+  auto c = leg_config(-1, 2.0);
+  for (auto& m : c.motors) {
+    m.params.coulomb_Nm = 0.0f;
+    m.params.viscous_Nms_rad = 0.0f;
+  }
+  c.leg.joint_damping_Nms_rad = {0.0, 0.0};
+  auto rig = fs::SimRig::create(c);
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  auto& r = *rig.value();
+  fs::LegState s;
+  s.q_rad = {0.6, -0.3};
+  r.set_leg_state(s);
+  const double e0 = r.leg()->energy_J(r.leg_state());
+  r.run_periods(20000);  // 0.5 s
+  EXPECT_GT(std::fabs(r.leg_state().qd_rad_s[0]) + std::fabs(r.leg_state().q_rad[0] - 0.6),
+            0.05);  // it moved
+  EXPECT_NEAR(r.leg()->energy_J(r.leg_state()), e0, 1e-4 * e0);
+}
