@@ -362,3 +362,59 @@ TEST(TransportCycle, CycleAndDiagnosticStepsAllocateNothingAfterCreate) {
   EXPECT_GT(t.counters().diagnostic_frames, 10u);
   EXPECT_EQ(t.counters().missed_replies, 0u);
 }
+
+TEST(TransportCycle, MotorsOnTwoBusesAllAnswerInOneCycleAndEachGetsItsOwnCommand) {
+  std::vector<std::unique_ptr<focrt::can::SimBus>> host, device;
+  for (int b = 0; b < 2; ++b) {
+    const std::string name = unique_bus();
+    auto h = focrt::can::SimBus::create(name);
+    auto d = focrt::can::SimBus::open(name);
+    ASSERT_TRUE(h.bus && d.bus);
+    host.push_back(std::move(h.bus));
+    device.push_back(std::move(d.bus));
+  }
+  fs::SimRigConfig rc;
+  rc.bus_count = 2;
+  std::vector<ft::TransportMotor> tm;
+  for (std::uint8_t id = 1; id <= 4; ++id) {
+    fs::SimMotor m;
+    m.id = id;
+    m.bus = id <= 2 ? 0 : 1;
+    m.params = focrt::motor::x4114_class<float>();
+    rc.motors.push_back(m);
+    tm.push_back({id, m.bus, {1, 1.0}});
+  }
+  auto rig = fs::SimRig::create(rc);
+  ASSERT_TRUE(rig.ok());
+  auto t = ft::TransportCycle::create(tm, {host[0].get(), host[1].get()}, {});
+  ASSERT_TRUE(t.ok()) << t.error();
+  auto serve = [&] {
+    for (std::size_t b = 0; b < 2; ++b) {
+      focrt::can::Received r;
+      while (device[b]->receive(r, std::chrono::nanoseconds(0)) == focrt::can::Status::kOk) {
+        rig.value()->on_frame(b, r.frame, [&](const focrt::can::Frame& f) { (void)device[b]->send(f); });
+      }
+    }
+  };
+  fi::MotorCommands m;
+  m.motor_count = 4;
+  for (std::uint8_t i = 0; i < 4; ++i) m.motors[i] = hold(static_cast<std::uint8_t>(4 - i), 0.1 * (4 - i));
+  fi::MotorStates out;
+  for (int k = 0; k < 400; ++k) {
+    m.seq = static_cast<std::uint64_t>(k + 1);
+    m.publish_time_ns = now_ns();
+    t->offer_commands(m);
+    t->begin_cycle(now_ns());
+    serve();
+    EXPECT_TRUE(t->collect_replies(now_ns() + 2'000'000));
+    t->finish_cycle(out, now_ns());
+    rig.value()->run_periods(40);
+  }
+  ASSERT_EQ(out.motor_count, 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(out.motors[i].id, i + 1);  // deployment order, whatever the command order
+    EXPECT_EQ(out.motors[i].stale, 0);
+    EXPECT_NEAR(out.motors[i].position_rad, 0.1 * static_cast<double>(i + 1), 0.01) << "motor " << i + 1;
+  }
+  EXPECT_EQ(t->counters().missed_replies, 0u);
+}
