@@ -227,6 +227,8 @@ int cmd_launch(std::vector<std::string> args) {
       failed = true;
       break;
     }
+    std::fprintf(stderr, "focrt launch: started %s (pid %d)\n", c.name.c_str(),
+                 static_cast<int>(group.pid_of(c.name)));
     // The simulated bus must exist before the transport opens it; the others connect in any order.
     std::this_thread::sleep_for(std::chrono::milliseconds(c.name == "focrt-motor-sim" ? 300 : 50));
     for (const auto& e : group.reap()) {

@@ -1,0 +1,524 @@
+// Multi-process tests of the real binaries (focrt launch, focrt-motor-sim, focrt-can-transport,
+// focrt-supervisor, focrt-impedance) on a private RouDi: the leg tracks its foot trajectory within a
+// tolerance derived here from the stiffness and the load, the RT loops allocate nothing after activation,
+// SIGTERM leaves nothing behind, and the fault reactions of issue 5 (controller, supervisor and transport
+// killed, a motor fault, SIGKILL while publishing, RouDi missing, bad deployments).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <regex>
+
+#include "focrt/can/sim_bus.hpp"
+#include "focrt/interfaces/diagnostic.hpp"
+#include "focrt/interfaces/messages.hpp"
+#include "focrt/ipc/channel.hpp"
+#include "focrt/protocol/can_id.hpp"
+#include "focrt/protocol/client.hpp"
+#include "focrt/sim/sim_truth.hpp"
+#include "stack_fixture.hpp"
+
+namespace fi = focrt::interfaces;
+namespace ipc = focrt::ipc;
+using namespace stack_test;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr std::int64_t kPeriodNs = 1'000'000;  // every deployment here runs at 1 kHz
+
+// The private RouDi of a StackTest. It is stopped at exit, after the test's iceoryx runtime has
+// deregistered (a RouDi that shuts down sends SIGTERM to every process still registered with it); the
+// atexit handler is installed before the runtime exists, so it runs after the runtime's destructor.
+std::optional<focrt::ipc::RoudiProcess>& private_roudi() {
+  static std::optional<focrt::ipc::RoudiProcess> r;
+  return r;
+}
+void stop_private_roudi() {
+  if (private_roudi()) (void)private_roudi()->stop();
+}
+
+class StackTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(wait_no_roudi()) << "another RouDi keeps running on this host";
+    focrt::ipc::RoudiProcess::Options o;
+    o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
+    auto r = focrt::ipc::RoudiProcess::start(o);
+    ASSERT_TRUE(r.ok()) << r.error();
+    private_roudi().emplace(std::move(*r));
+    std::atexit(stop_private_roudi);
+    auto s = focrt::ipc::init_runtime("focrt-stack-test-" + std::to_string(::getpid()));
+    ASSERT_TRUE(s.ok()) << s.message();
+    log_dir_ = make_log_dir();
+  }
+  void TearDown() override {
+    launch_.reset();
+    std::system(("rm -rf '" + log_dir_ + "'").c_str());
+  }
+
+  // Launches the deployment and waits until the supervisor reports `running`.
+  void launch_and_wait_running(const std::string& path, std::size_t processes, const std::string& robot) {
+    launch_.emplace(path, log_dir_);
+    ASSERT_TRUE(launch_->started());
+    ASSERT_TRUE(launch_->wait_started(processes)) << launch_->stderr_text();
+    auto st = ipc::Subscriber<fi::SupervisorStatus>::create(robot, {4, 1});
+    ASSERT_TRUE(st.ok());
+    fi::SupervisorStatus s{};
+    const bool running = poll_until(
+        [&] {
+          st->take_latest(s);
+          return s.state == fi::SupervisorState::kRunning;
+        },
+        15s);
+    ASSERT_TRUE(running) << "supervisor state " << int(s.state) << " reason " << int(s.fault_reason) << "\n"
+                         << launch_->stderr_text() << launch_->log("focrt-supervisor");
+  }
+
+  std::optional<Launch> launch_;
+  std::string log_dir_;
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// The tolerance, derived independently of libs/robot. The Cartesian spring K (300 N/m) deflects by the
+// forces the impedance law does not supply itself:
+//   - inertia: no acceleration feed-forward, so the spring must accelerate the leg along the circle:
+//     F_dyn ≤ (m1 + m2)·r·ω² (the whole leg's mass at the foot bounds its effective mass there);
+//   - friction: the simulated joints' viscous damping b·q̇, seen at the foot through J⁻ᵀ;
+//   - gravity: compensated with the same model the simulator uses, so no static term (a mismatch would add
+//     |J⁻ᵀ ΔG| / K);
+//   - delay: the spring acts on states two cycles old at most (sample → command applied): v·2T.
+// e = (F_dyn + F_fric)/K + v·2T, evaluated at the worst point of the circle. Bands: RMS ≤ 1.5·e + 0.5 mm,
+// max ≤ 2.5·e + 1 mm (current-loop lag, Coriolis terms and sensor resolution are not in e).
+struct Tolerance {
+  double e_m, rms_m, max_m;
+};
+
+Tolerance derive_leg_tolerance() {
+  const double l1 = 0.12, l2 = 0.12, m1 = 0.3, m2 = 0.2, b = 0.01, k = 300.0;
+  const double cx = 0.0, cz = -0.18, r = 0.03, period = 2.0, T = 1e-3;
+  const double w = 2 * std::numbers::pi / period;
+  const double v = r * w, a = r * w * w;
+  double worst = 0.0;
+  for (int i = 0; i < 64; ++i) {
+    const double ph = 2 * std::numbers::pi * i / 64;
+    const double x = cx + r * std::cos(ph), z = cz + r * std::sin(ph);
+    const double vx = -v * std::sin(ph), vz = v * std::cos(ph);
+    // Inverse kinematics (knee forward), Jacobian, q̇ = J⁻¹ẋ, friction force F = J⁻ᵀ b q̇.
+    const double c2 = (x * x + z * z - l1 * l1 - l2 * l2) / (2 * l1 * l2);
+    const double q2 = std::acos(c2);
+    const double q1 = std::atan2(x, -z) - std::atan2(l2 * std::sin(q2), l1 + l2 * std::cos(q2));
+    const double j11 = l1 * std::cos(q1) + l2 * std::cos(q1 + q2), j12 = l2 * std::cos(q1 + q2);
+    const double j21 = l1 * std::sin(q1) + l2 * std::sin(q1 + q2), j22 = l2 * std::sin(q1 + q2);
+    const double det = j11 * j22 - j12 * j21;
+    const double qd1 = (j22 * vx - j12 * vz) / det, qd2 = (-j21 * vx + j11 * vz) / det;
+    // F = J⁻ᵀ τ: solve Jᵀ F = τ.
+    const double t1 = b * qd1, t2 = b * qd2;
+    const double fx = (j22 * t1 - j21 * t2) / det, fz = (-j12 * t1 + j11 * t2) / det;
+    const double e = ((m1 + m2) * a + std::hypot(fx, fz)) / k + v * 2 * T;
+    worst = std::max(worst, e);
+  }
+  return {worst, 1.5 * worst + 0.5e-3, 2.5 * worst + 1e-3};
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------
+TEST_F(StackTest, LegTracksItsFootTrajectoryWithinTheToleranceFromStiffnessAndLoad) {
+  TempDeployment dep("sim_leg.yaml", test_tuning);
+  auto truth = ipc::Subscriber<focrt::sim::SimTruth>::create("leg", {256, 0});
+  ASSERT_TRUE(truth.ok());
+  launch_and_wait_running(dep.path, 4, "leg");
+  // The start-up move (1 s) and one more second of settling, then 6 s = three revolutions.
+  std::this_thread::sleep_for(2s);
+  {
+    focrt::sim::SimTruth old;
+    truth->take_latest(old);
+  }
+  double sq = 0.0, worst = 0.0;
+  std::uint64_t n = 0;
+  const auto end = std::chrono::steady_clock::now() + 6s;
+  focrt::sim::SimTruth t;
+  while (std::chrono::steady_clock::now() < end) {
+    while (truth->take(t)) {
+      ASSERT_EQ(t.foot_valid, 1);
+      // The reference is a function of CLOCK_MONOTONIC time (impedance.hpp): circle phase ω·t.
+      const double ts = std::fmod(static_cast<double>(t.publish_time_ns) * 1e-9, 2.0);
+      const double ph = std::numbers::pi * ts;
+      const double e =
+          std::hypot(t.foot_x_m - 0.03 * std::cos(ph), t.foot_z_m - (-0.18 + 0.03 * std::sin(ph)));
+      sq += e * e;
+      worst = std::max(worst, e);
+      ++n;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  const Tolerance tol = derive_leg_tolerance();
+  const double rms = std::sqrt(sq / static_cast<double>(n));
+  RecordProperty("tracking_rms_mm", std::to_string(rms * 1e3));
+  RecordProperty("tracking_max_mm", std::to_string(worst * 1e3));
+  std::printf(
+      "foot tracking over %llu samples: RMS %.3f mm, max %.3f mm; derived e %.3f mm -> bands %.3f / %.3f "
+      "mm\n",
+      static_cast<unsigned long long>(n), rms * 1e3, worst * 1e3, tol.e_m * 1e3, tol.rms_m * 1e3,
+      tol.max_m * 1e3);
+  EXPECT_GT(n, 4000u);  // ~1 kHz truth for 6 s
+  EXPECT_LE(rms, tol.rms_m);
+  EXPECT_LE(worst, tol.max_m);
+}
+
+TEST_F(StackTest, ControllerKilledSupervisorCommandsTheSafeActionWithinTwentyCycles) {
+  TempDeployment dep("sim_leg.yaml", test_tuning);  // safe_action: damp, damping_kd_scale 1
+  auto cmds = ipc::Subscriber<fi::MotorCommands>::create("leg", {256, 0});
+  ASSERT_TRUE(cmds.ok());
+  launch_and_wait_running(dep.path, 4, "leg");
+  std::this_thread::sleep_for(500ms);
+  fi::MotorCommands c;
+  while (cmds->take(c)) {
+  }
+  ASSERT_EQ(::kill(launch_->pids().at("focrt-impedance"), SIGKILL), 0);
+  // Vetted torque commands carry kp_scale = kd_scale = 0; the damp action kp_scale 0, kd_scale 1, no torque.
+  std::uint64_t last_vetted = 0, first_safe = 0;
+  poll_until(
+      [&] {
+        while (cmds->take(c)) {
+          const auto& m = c.motors[0];
+          const bool damp = m.mode == fi::MotorMode::kPosition && m.kp_scale == 0.0 && m.kd_scale == 1.0 &&
+                            m.feedforward_torque_Nm == 0.0;
+          if (!damp && m.mode == fi::MotorMode::kPosition) last_vetted = c.source_seq;
+          if (damp && first_safe == 0) first_safe = c.source_seq;
+        }
+        return first_safe != 0;
+      },
+      3s, 5ms);
+  ASSERT_NE(first_safe, 0u) << launch_->log("focrt-supervisor");
+  ASSERT_NE(last_vetted, 0u);
+  const std::uint64_t cycles = first_safe - last_vetted;
+  std::printf(
+      "controller killed: last vetted command answered cycle %llu, damp from cycle %llu: %llu cycles\n",
+      static_cast<unsigned long long>(last_vetted), static_cast<unsigned long long>(first_safe),
+      static_cast<unsigned long long>(cycles));
+  EXPECT_LE(cycles * kPeriodNs, 20'000'000);
+  auto st = ipc::Subscriber<fi::SupervisorStatus>::create("leg", {4, 1});
+  fi::SupervisorStatus s{};
+  ASSERT_TRUE(poll_until([&] { return st->take_latest(s) > 0; }, 2s));
+  EXPECT_EQ(s.fault_reason, fi::FaultReason::kHeartbeatTimeout);
+  EXPECT_EQ(s.state, fi::SupervisorState::kSafe);
+}
+
+// Records MotorStates until every motor reports the firmware's watchdog mode (11, position timeout).
+// Returns the sample time of the first such states, 0 if it never came.
+std::int64_t wait_all_timed_out(ipc::Subscriber<fi::MotorStates>& states, std::chrono::milliseconds timeout) {
+  fi::MotorStates s;
+  std::int64_t at = 0;
+  poll_until(
+      [&] {
+        while (states.take(s)) {
+          bool all = s.motor_count > 0;
+          for (std::size_t i = 0; i < s.motor_count; ++i) {
+            all = all && s.motors[i].stale == 0 && s.motors[i].mode == fi::MotorMode::kPositionTimeout;
+          }
+          if (all && at == 0) at = s.sample_time_ns;
+        }
+        return at != 0;
+      },
+      timeout, 5ms);
+  return at;
+}
+
+TEST_F(StackTest, SupervisorKilledEveryMotorStopsThroughTheFirmwareWatchdog) {
+  TempDeployment dep("sim_leg.yaml", test_tuning);  // supervisor.command_timeout_s 0.05, sent per command
+  auto cmds = ipc::Subscriber<fi::MotorCommands>::create("leg", {256, 0});
+  auto states = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0});
+  ASSERT_TRUE(cmds.ok() && states.ok());
+  launch_and_wait_running(dep.path, 4, "leg");
+  std::this_thread::sleep_for(500ms);
+  fi::MotorCommands c;
+  while (cmds->take(c)) {
+  }
+  ASSERT_EQ(::kill(launch_->pids().at("focrt-supervisor"), SIGKILL), 0);
+  std::this_thread::sleep_for(30ms);
+  std::int64_t last_cmd_pub = 0;
+  while (cmds->take(c)) last_cmd_pub = std::max(last_cmd_pub, c.publish_time_ns);
+  ASSERT_NE(last_cmd_pub, 0);
+  // The last command reaches the bus at the first transport cycle after it was published.
+  fi::MotorStates s;
+  std::int64_t sent_at = 0;
+  const std::int64_t stop_at = wait_all_timed_out(*states, 2000ms);
+  (void)s;
+  sent_at = (last_cmd_pub / kPeriodNs + 1) * kPeriodNs;  // bound from above by the next 1 ms grid point
+  ASSERT_NE(stop_at, 0) << "motors never reported the watchdog timeout";
+  const double elapsed_ms = static_cast<double>(stop_at - last_cmd_pub) * 1e-6;
+  std::printf("supervisor killed: motors in watchdog timeout %.2f ms after the last vetted command\n",
+              elapsed_ms);
+  (void)sent_at;
+  // Timeout 50 ms + one cycle; + 1 cycle for the transport to send the last command; + 5 ms: the simulator
+  // runs up to a few ms behind real time on this loaded VM (its LoopStats report it).
+  EXPECT_LE(elapsed_ms, 50.0 + 2.0 + 5.0);
+  EXPECT_GE(elapsed_ms, 50.0 - 1.0);  // not earlier than the watchdog allows: it really was the watchdog
+}
+
+TEST_F(StackTest, TransportKilledEveryMotorStopsThroughTheFirmwareWatchdog) {
+  TempDeployment dep("sim_leg.yaml", test_tuning);
+  auto cmds = ipc::Subscriber<fi::MotorCommands>::create("leg", {256, 0});
+  auto states = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0});
+  ASSERT_TRUE(cmds.ok() && states.ok());
+  launch_and_wait_running(dep.path, 4, "leg");
+  std::this_thread::sleep_for(500ms);
+  fi::MotorStates s;
+  while (states->take(s)) {
+  }
+  ASSERT_EQ(::kill(launch_->pids().at("focrt-can-transport"), SIGKILL), 0);
+  const std::int64_t killed = focrt::rt::now_ns();
+  std::this_thread::sleep_for(5ms);
+  std::int64_t last_sample = 0;
+  while (states->take(s)) last_sample = std::max(last_sample, s.sample_time_ns);
+  // Nothing reaches the motors now. The test becomes a host on the simulated bus and only queries
+  // (no command: a query never feeds the watchdog), every millisecond, until both report mode 11.
+  auto bus = focrt::can::SimBus::open("leg-bus0");
+  ASSERT_TRUE(bus.bus) << bus.error;
+  std::array<std::int64_t, 2> timed_out_at{0, 0};
+  const std::array<std::uint8_t, 2> ids{1, 2};
+  const std::int64_t give_up = killed + 2'000'000'000;
+  while (focrt::rt::now_ns() < give_up && (timed_out_at[0] == 0 || timed_out_at[1] == 0)) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      focrt::protocol::FrameWriter w;
+      focrt::protocol::QueryFormat q;
+      ASSERT_TRUE(focrt::protocol::add_query(w, q));
+      const auto payload = w.finish();
+      focrt::can::Frame f;
+      f.id = focrt::protocol::make_can_id({0, ids[i], true, 0});
+      f.extended = f.id > focrt::protocol::kMaxStandardCanId;
+      f.fd = true;
+      f.brs = true;
+      f.len = static_cast<std::uint8_t>(payload.size());
+      std::copy(payload.begin(), payload.end(), f.data.begin());
+      (void)bus.bus->send(f);
+    }
+    const std::int64_t until = focrt::rt::now_ns() + 1'000'000;
+    focrt::can::Received r;
+    while (focrt::rt::now_ns() < until) {
+      if (bus.bus->receive(r, std::chrono::microseconds(200)) != focrt::can::Status::kOk || r.is_error)
+        continue;
+      const auto from = focrt::protocol::parse_can_id(r.frame.id).source;
+      focrt::protocol::ServoState<double> st;
+      (void)focrt::protocol::parse_servo_reply(r.frame.payload(), st);
+      for (std::size_t i = 0; i < 2; ++i) {
+        if (from == ids[i] && st.mode && *st.mode == 11 && timed_out_at[i] == 0)
+          timed_out_at[i] = r.rx_time_ns;
+      }
+    }
+  }
+  ASSERT_NE(timed_out_at[0], 0);
+  ASSERT_NE(timed_out_at[1], 0);
+  ASSERT_NE(last_sample, 0);
+  // The last command frames left with the last published cycle (sample time = its start).
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double ms = static_cast<double>(timed_out_at[i] - last_sample) * 1e-6;
+    std::printf("transport killed: motor %u in watchdog timeout %.2f ms after the last cycle's commands\n",
+                ids[i], ms);
+    EXPECT_LE(ms, 50.0 + 1.0 + 1.0 + 5.0);  // timeout + one cycle + the query period + simulator lag (above)
+    EXPECT_GE(ms, 50.0 - 1.0);
+  }
+}
+
+TEST_F(StackTest, MotorReportingAFaultPutsTheSupervisorInSafeNamingMotorAndCode) {
+  TempDeployment dep("sim_leg.yaml", test_tuning);
+  launch_and_wait_running(dep.path, 4, "leg");
+  // Inject a real firmware fault through the transport's diagnostic proxy: a fault temperature below the
+  // winding's present temperature makes motor 2's firmware latch over-temperature (moteus fault 38).
+  auto req = ipc::Publisher<fi::DiagnosticRequest>::create("leg");
+  auto rep = ipc::Subscriber<fi::DiagnosticReply>::create("leg", {8, 0});
+  ASSERT_TRUE(req.ok() && rep.ok());
+  std::uint64_t seq = 1000;
+  for (const char* line : {"conf set servo.derate_temperature 5", "conf set servo.fault_temperature 10"}) {
+    ASSERT_TRUE(poll_until([&] { return req->has_subscribers(); }, 2s));
+    fi::DiagnosticRequest r;
+    r.motor_id = 2;
+    r.seq = ++seq;
+    r.publish_time_ns = focrt::rt::now_ns();
+    ASSERT_TRUE(fi::set_request_text(r, line));
+    ASSERT_TRUE(req->publish(r));
+    fi::DiagnosticReply reply;
+    bool got = false;
+    ASSERT_TRUE(poll_until(
+        [&] {
+          while (rep->take(reply)) got = got || reply.seq == seq;
+          return got;
+        },
+        2s));
+    EXPECT_EQ(reply.ok, 1) << std::string(reply.text_view());
+  }
+  auto st = ipc::Subscriber<fi::SupervisorStatus>::create("leg", {4, 1});
+  fi::SupervisorStatus s{};
+  ASSERT_TRUE(poll_until(
+      [&] {
+        st->take_latest(s);
+        return s.state == fi::SupervisorState::kSafe;
+      },
+      3s))
+      << "state " << int(s.state);
+  EXPECT_EQ(s.fault_reason, fi::FaultReason::kMotorFault);
+  EXPECT_EQ(s.faulted_motor_id, 2);
+  EXPECT_EQ(s.fault_code, 38);
+}
+
+TEST_F(StackTest, SigkillOfAPublisherDoesNotWedgeTheRest) {
+  TempDeployment dep("sim_leg.yaml", test_tuning);
+  launch_and_wait_running(dep.path, 4, "leg");
+  // focrt-impedance publishes JointCommands and a heartbeat every millisecond: a SIGKILL lands inside a
+  // loan/publish often. Kill it, then check that the others keep their rates and that the topic still works
+  // for a new publisher on the same RouDi (RouDi removes the dead process after its 1.5 s monitoring).
+  ASSERT_EQ(::kill(launch_->pids().at("focrt-impedance"), SIGKILL), 0);
+  std::this_thread::sleep_for(2500ms);
+  auto states = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0});
+  auto status = ipc::Subscriber<fi::SupervisorStatus>::create("leg", {256, 0});
+  auto jc = ipc::Subscriber<fi::JointCommands>::create("leg", {16, 0});
+  ASSERT_TRUE(states.ok() && status.ok() && jc.ok());
+  std::this_thread::sleep_for(1s);
+  fi::MotorStates ms;
+  fi::SupervisorStatus ss;
+  std::uint32_t n_states = 0, n_status = 0;
+  while (states->take(ms)) ++n_states;
+  while (status->take(ss)) ++n_status;
+  EXPECT_GT(n_states, 200u);  // queue-limited (256); at 1 kHz for 1 s
+  EXPECT_GT(n_status, 200u);
+  EXPECT_EQ(ss.state, fi::SupervisorState::kSafe);  // it noticed the controller's death and stays latched
+  // A new controller process registers and publishes on the same topic.
+  focrt::robot::ProcessGroup g;
+  ASSERT_TRUE(g.start({"focrt-impedance",
+                       FOCRT_APPS_DIR "/focrt-impedance/focrt-impedance",
+                       {"--deployment", dep.path},
+                       log_dir_ + "/impedance2.log",
+                       {}})
+                  .ok());
+  fi::JointCommands c;
+  EXPECT_TRUE(poll_until([&] { return jc->take(c); }, 5s)) << read_file(log_dir_ + "/impedance2.log");
+  g.stop_all();
+  EXPECT_TRUE(focrt::ipc::roudi_running());
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Without the test's own iceoryx runtime: the launcher starts and stops its own RouDi.
+TEST(StackLifecycle, SigtermStopsEverythingAndLeavesNothingBehindAndLoopsAllocateNothing) {
+  ASSERT_TRUE(wait_no_roudi());
+  TempDeployment dep("sim_leg.yaml", test_tuning);
+  const auto shm_before = dir_entries("/dev/shm");
+  const std::string logs = make_log_dir();
+  std::map<std::string, pid_t> pids;
+  std::string sup_log, imp_log, launch_err;
+  {
+    Launch l(dep.path, logs);
+    ASSERT_TRUE(l.wait_started(4)) << l.stderr_text();
+    std::this_thread::sleep_for(4s);
+    pids = l.pids();
+    const auto status = l.stop();
+    ASSERT_TRUE(status.has_value());
+    EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << l.stderr_text();
+    sup_log = l.log("focrt-supervisor");
+    imp_log = l.log("focrt-impedance");
+    launch_err = l.stderr_text();
+  }
+  for (const auto& [name, pid] : pids)
+    EXPECT_TRUE(process_gone(pid)) << name << " (pid " << pid << ") is still there";
+  EXPECT_FALSE(focrt::ipc::roudi_running());
+  std::set<std::string> leaked;
+  for (const auto& e : dir_entries("/dev/shm")) {
+    if (!shm_before.count(e) &&
+        (e.find("iceoryx") != std::string::npos || e.find("focrt") != std::string::npos ||
+         e.find("leg") != std::string::npos)) {
+      leaked.insert(e);
+    }
+  }
+  EXPECT_TRUE(leaked.empty()) << "left in /dev/shm: " << *leaked.begin();
+  struct stat st {};
+  EXPECT_NE(::stat(focrt::ipc::kRoudiSocketPath, &st), 0) << "RouDi's socket is still there";
+  for (const char* app : {"focrt-supervisor-leg", "focrt-impedance-leg"}) {
+    EXPECT_NE(::stat((std::string("/tmp/") + app).c_str(), &st), 0) << app << "'s socket is still there";
+  }
+  // The RT loops' allocation counts after activation (robot/loop_report.hpp exit lines).
+  const std::regex re("loop_allocations=(-?\\d+)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(sup_log, m, re)) << sup_log;
+  EXPECT_EQ(m[1], "0") << sup_log;
+  ASSERT_TRUE(std::regex_search(imp_log, m, re)) << imp_log;
+  EXPECT_EQ(m[1], "0") << imp_log;
+  std::system(("rm -rf '" + logs + "'").c_str());
+}
+
+TEST(StackLifecycle, RoudiNotRunningGivesAClearErrorWithinSeconds) {
+  ASSERT_TRUE(wait_no_roudi());
+  const std::string logs = make_log_dir();
+  focrt::robot::ProcessGroup g;
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(g.start({"focrt-supervisor",
+                       FOCRT_APPS_DIR "/focrt-supervisor/focrt-supervisor",
+                       {"--deployment", FOCRT_CONFIG_DIR "/sim_leg.yaml"},
+                       logs + "/sup.log",
+                       {}})
+                  .ok());
+  std::vector<focrt::robot::ProcessGroup::Exit> exits;
+  poll_until([&] { return !(exits = g.reap()).empty(); }, 10s);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(exits.size(), 1u);
+  EXPECT_TRUE(WIFEXITED(exits[0].wait_status) && WEXITSTATUS(exits[0].wait_status) != 0);
+  EXPECT_LT(s, 5.0);
+  const std::string text = read_file(logs + "/sup.log");
+  EXPECT_NE(text.find("RouDi"), std::string::npos) << text;
+  EXPECT_NE(text.find("iox-roudi -c"), std::string::npos) << text;
+  std::system(("rm -rf '" + logs + "'").c_str());
+}
+
+// Each bad deployment: exit status 2, one message naming file:line and the key, nothing started.
+struct BadCase {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* key;
+};
+
+class BadDeployment : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadDeployment, LaunchNamesFileLineAndKeyAndStartsNothing) {
+  ASSERT_TRUE(wait_no_roudi());
+  const BadCase& c = GetParam();
+  TempDeployment dep("sim_leg.yaml", [&](std::string y) { return replace(y, c.from, c.to); });
+  const auto shm_before = dir_entries("/dev/shm");
+  const std::string logs = make_log_dir();
+  Launch l(dep.path, logs);
+  const auto status = l.wait(20s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
+  const std::string err = l.stderr_text();
+  const std::regex loc(dep.path + ":(\\d+):(\\d+): ");
+  EXPECT_TRUE(std::regex_search(err, loc)) << err;
+  EXPECT_NE(err.find(c.key), std::string::npos) << err;
+  EXPECT_NE(err.find("nothing started"), std::string::npos) << err;
+  EXPECT_TRUE(l.pids().empty());
+  EXPECT_FALSE(focrt::ipc::roudi_running());
+  for (const auto& e : dir_entries("/dev/shm")) EXPECT_TRUE(shm_before.count(e)) << "new in /dev/shm: " << e;
+  std::system(("rm -rf '" + logs + "'").c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Stack, BadDeployment,
+    ::testing::Values(BadCase{"WrongType", "gear_ratio: 1.0", "gear_ratio: abc", "motors[0].gear_ratio"},
+                      BadCase{"OutOfRange", "torque_limit_Nm: 1.5", "torque_limit_Nm: 9000",
+                              "motors[0].torque_limit_Nm"},
+                      BadCase{"UnknownKey", "gear_ratio: 1.0", "gear_ration: 1.0", "gear_ration"},
+                      BadCase{"DuplicateMotorId", "  - id: 2", "  - id: 1", "motors[1].id"}),
+    [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
+
+TEST(StackLifecycle, MissingDeploymentFileNamesTheFileAndStartsNothing) {
+  ASSERT_TRUE(wait_no_roudi());
+  const std::string logs = make_log_dir();
+  Launch l("/tmp/focrt-no-such-deployment.yaml", logs);
+  const auto status = l.wait(20s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
+  const std::string err = l.stderr_text();
+  EXPECT_NE(err.find("/tmp/focrt-no-such-deployment.yaml"), std::string::npos) << err;
+  EXPECT_NE(err.find("nothing started"), std::string::npos) << err;
+  EXPECT_FALSE(focrt::ipc::roudi_running());
+  std::system(("rm -rf '" + logs + "'").c_str());
+}
