@@ -10,6 +10,7 @@
 // SIGTERM/SIGINT: one stop frame to every motor, then exit 0.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -37,8 +38,8 @@ const char* kUsage =
     "usage: focrt-can-transport --deployment FILE [options]\n"
     "  --deployment FILE      the robot's YAML deployment (buses, motors, rates)\n"
     "  --duration S           stop after S seconds (default: until SIGTERM/SIGINT)\n"
-    "  --deadline-fraction F  reply deadline as a fraction of the period after the cycle start (default "
-    "0.6)\n"
+    "  --deadline-fraction F  reply deadline after the queries are sent, as a fraction of the period\n"
+    "                         (default 0.6; never later than 0.9 of the period after the release)\n"
     "  --stale-after N        flag a motor stale after N missed replies in a row (default 1)\n"
     "  --wire compact|float   register resolutions on the cyclic frames (default compact: int16)\n"
     "  --bus-wait S           wait up to S seconds for focrt-motor-sim's simulated buses (default 10)\n"
@@ -183,8 +184,11 @@ int main(int argc, char** argv) {
   auto& t = *cycle;
   loop.run([&](const focrt::rt::CycleInfo& info) {
     if (cmd_sub->take_latest(commands) > 0) t.offer_commands(commands);
-    t.begin_cycle(focrt::rt::now_ns());
-    t.collect_replies(info.release_ns + deadline_ns);
+    // The reply deadline counts from when the queries actually left (a late wake-up still gets the full
+    // reply budget), but never past 0.9 of the period: the cycle must end before the next release.
+    const std::int64_t sent_ns = focrt::rt::now_ns();
+    t.begin_cycle(sent_ns);
+    t.collect_replies(std::min(sent_ns + deadline_ns, info.release_ns + diag_until_ns));
     t.finish_cycle(states, focrt::rt::now_ns());
     states_pub->publish(states);
 
