@@ -165,3 +165,43 @@ TYPED_TEST(PiDesignTest, SpeedGainsCrossOverAtDesignFrequency) {
 
 }  // namespace
 }  // namespace focrt::foc
+
+namespace focrt::foc {
+namespace {
+
+// Time at which a first-order response, simulated here with a fine explicit Euler step, first reaches
+// 1 - 1/e of its final value: that is the system's time constant.
+template <typename Derivative>
+double simulated_time_constant_s(Derivative derivative, double final_value, double dt_s) {
+  double x = 0.0;
+  double t = 0.0;
+  while (x < (1.0 - std::exp(-1.0)) * final_value && t < 10.0) {
+    x += derivative(x) * dt_s;
+    t += dt_s;
+  }
+  return t;
+}
+
+TEST(PiDesignRules, ElectricalTimeConstantIsTheRlStepsTimeConstant) {
+  const double r = 0.12, l = 45e-6, v = 1.2;
+  const double simulated = simulated_time_constant_s([&](double i) { return (v - r * i) / l; }, v / r, 1e-8);
+  EXPECT_NEAR(electrical_time_constant_s(l, r), simulated, 1e-3 * simulated);
+  EXPECT_EQ(electrical_time_constant_s(l, 0.0), 0.0);
+}
+
+TEST(PiDesignRules, SpeedLoopTimeConstantIsTheProportionalSpeedLoopsTimeConstant) {
+  // J dw/dt = Kt * kp * (w_ref - w): a first-order lag with tau = J / (Kt kp).
+  const double j = 2e-5, kt = 0.08, kp = 0.05, w_ref = 100.0;
+  const double simulated =
+      simulated_time_constant_s([&](double w) { return kt * kp * (w_ref - w) / j; }, w_ref, 1e-6);
+  EXPECT_NEAR(speed_loop_time_constant_s(j, kp, kt), simulated, 1e-3 * simulated);
+}
+
+TEST(PiDesignRules, RuleOfThumbBandwidthIsATenthOfTheSwitchingFrequency) {
+  // The seed's own example: 20 kHz switching gives about 2 kHz of current-loop bandwidth.
+  EXPECT_DOUBLE_EQ(current_bandwidth_rule_of_thumb_Hz(20000.0), 2000.0);
+  EXPECT_FLOAT_EQ(current_bandwidth_rule_of_thumb_Hz(40000.0f), 4000.0f);
+}
+
+}  // namespace
+}  // namespace focrt::foc

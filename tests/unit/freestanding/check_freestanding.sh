@@ -5,7 +5,8 @@
 # RTTI. Prints every violation as file:line. Host-only code under firmware/can/host is not scanned.
 set -uo pipefail
 root=${1:?usage: check_freestanding.sh REPO_ROOT}
-allowed='cstdint|cstddef|cmath|limits|type_traits|array|algorithm|utility|span|optional|concepts|bit|cstring|numbers|cfloat|climits|initializer_list|iterator|functional|tuple|compare|version'
+# Exactly the list in docs/conventions.md.
+allowed='cstdint|cstddef|cmath|limits|type_traits|array|algorithm|utility|span|optional|concepts|bit|cstring|numbers|cfloat|climits'
 dirs=()
 for d in libs/foc libs/motor libs/control libs/protocol firmware/app firmware/hal firmware/can; do
   [[ -d $root/$d ]] && dirs+=("$root/$d")

@@ -130,4 +130,25 @@ template <typename T>
   return PiGains<T>{kp, kp * wc / zero_ratio};
 }
 
+// Seed section 9 rules of thumb: the current-loop bandwidth is typically a tenth of the switching
+// frequency, and the electrical time constant of one axis is L/R (the plant pole the PI zero cancels).
+template <typename T>
+[[nodiscard]] inline T current_bandwidth_rule_of_thumb_Hz(T switching_frequency_Hz) {
+  return switching_frequency_Hz / T(10);
+}
+
+template <typename T>
+[[nodiscard]] inline T electrical_time_constant_s(T inductance_H, T resistance_ohm) {
+  return resistance_ohm > T(0) ? inductance_H / resistance_ohm : T(0);
+}
+
+// Speed-loop time constant of a proportional speed loop on the rigid body J dw/dt = Kt iq:
+// tau = J / (Kt kp). The seed writes J / Kp, which holds only when the loop outputs torque (Kt = 1);
+// see docs/seed-discrepancies.md section 9.
+template <typename T>
+[[nodiscard]] inline T speed_loop_time_constant_s(T inertia_kgm2, T kp_A_per_rad_s, T torque_constant_Nm_A) {
+  const T gain = kp_A_per_rad_s * torque_constant_Nm_A;
+  return gain > T(0) ? inertia_kgm2 / gain : T(0);
+}
+
 }  // namespace focrt::foc
