@@ -188,7 +188,8 @@ int main(int argc, char** argv) {
     // reply budget), but never past 0.9 of the period: the cycle must end before the next release.
     const std::int64_t sent_ns = focrt::rt::now_ns();
     t.begin_cycle(sent_ns);
-    t.collect_replies(std::min(sent_ns + deadline_ns, info.release_ns + diag_until_ns));
+    t.collect_replies(
+        focrt::transport::reply_deadline_ns(info.release_ns, sent_ns, deadline_ns, diag_until_ns));
     t.finish_cycle(states, focrt::rt::now_ns());
     states_pub->publish(states);
 

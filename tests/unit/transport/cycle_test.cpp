@@ -418,3 +418,10 @@ TEST(TransportCycle, MotorsOnTwoBusesAllAnswerInOneCycleAndEachGetsItsOwnCommand
   }
   EXPECT_EQ(t->counters().missed_replies, 0u);
 }
+
+TEST(TransportCycle, ReplyDeadlineCountsFromTheSendButEndsBeforeTheNextRelease) {
+  // Period 1 ms, budget 0.6 ms, never past 0.9 ms after the release.
+  EXPECT_EQ(ft::reply_deadline_ns(0, 10'000, 600'000, 900'000), 610'000);   // on time: budget from the send
+  EXPECT_EQ(ft::reply_deadline_ns(0, 250'000, 600'000, 900'000), 850'000);  // woke 250 us late: still 600 us
+  EXPECT_EQ(ft::reply_deadline_ns(0, 500'000, 600'000, 900'000), 900'000);  // very late: capped
+}

@@ -65,6 +65,17 @@ struct TransportCounters {
   std::uint64_t diagnostic_timeouts = 0;
 };
 
+// The reply deadline of a cycle released at release_ns whose queries left at sent_ns: the reply budget counts
+// from the send (a late wake-up still gets all of it), but the collection never runs past
+// release + latest_after_release_ns, so the cycle ends before the next release.
+[[nodiscard]] constexpr std::int64_t reply_deadline_ns(std::int64_t release_ns, std::int64_t sent_ns,
+                                                       std::int64_t budget_ns,
+                                                       std::int64_t latest_after_release_ns) {
+  const std::int64_t from_send = sent_ns + budget_ns;
+  const std::int64_t latest = release_ns + latest_after_release_ns;
+  return from_send < latest ? from_send : latest;
+}
+
 class TransportCycle {
  public:
   // Validates the motor list (ids 1..126, unique, bus index in range, gear > 0, direction ±1), sets each
