@@ -173,24 +173,23 @@ TEST_F(StackTest, ControllerKilledSupervisorCommandsTheSafeActionWithinTwentyCyc
   ASSERT_TRUE(cmds.ok());
   launch_and_wait_running(dep.path, 4, "leg");
   std::this_thread::sleep_for(500ms);
-  fi::MotorCommands c;
-  while (cmds->take(c)) {
-  }
-  ASSERT_EQ(::kill(launch_->pids().at("focrt-impedance"), SIGKILL), 0);
   // Vetted torque commands carry kp_scale = kd_scale = 0; the damp action kp_scale 0, kd_scale 1, no torque.
+  fi::MotorCommands c;
   std::uint64_t last_vetted = 0, first_safe = 0;
-  poll_until(
-      [&] {
-        while (cmds->take(c)) {
-          const auto& m = c.motors[0];
-          const bool damp = m.mode == fi::MotorMode::kPosition && m.kp_scale == 0.0 && m.kd_scale == 1.0 &&
-                            m.feedforward_torque_Nm == 0.0;
-          if (!damp && m.mode == fi::MotorMode::kPosition) last_vetted = c.source_seq;
-          if (damp && first_safe == 0) first_safe = c.source_seq;
-        }
-        return first_safe != 0;
-      },
-      3s, 5ms);
+  auto classify = [&] {
+    while (cmds->take(c)) {
+      const auto& m = c.motors[0];
+      const bool damp = m.mode == fi::MotorMode::kPosition && m.kp_scale == 0.0 && m.kd_scale == 1.0 &&
+                        m.feedforward_torque_Nm == 0.0;
+      if (!damp && m.mode == fi::MotorMode::kPosition) last_vetted = c.source_seq;
+      if (damp && first_safe == 0) first_safe = c.source_seq;
+    }
+    return first_safe != 0;
+  };
+  classify();
+  ASSERT_EQ(first_safe, 0u);
+  ASSERT_EQ(::kill(launch_->pids().at("focrt-impedance"), SIGKILL), 0);
+  poll_until(classify, 3s, 5ms);
   ASSERT_NE(first_safe, 0u) << launch_->log("focrt-supervisor");
   ASSERT_NE(last_vetted, 0u);
   const std::uint64_t cycles = first_safe - last_vetted;
@@ -234,24 +233,18 @@ TEST_F(StackTest, SupervisorKilledEveryMotorStopsThroughTheFirmwareWatchdog) {
   launch_and_wait_running(dep.path, 4, "leg");
   std::this_thread::sleep_for(500ms);
   fi::MotorCommands c;
-  while (cmds->take(c)) {
-  }
+  std::int64_t last_cmd_pub = 0;
+  while (cmds->take(c)) last_cmd_pub = std::max(last_cmd_pub, c.publish_time_ns);
   ASSERT_EQ(::kill(launch_->pids().at("focrt-supervisor"), SIGKILL), 0);
   std::this_thread::sleep_for(30ms);
-  std::int64_t last_cmd_pub = 0;
   while (cmds->take(c)) last_cmd_pub = std::max(last_cmd_pub, c.publish_time_ns);
   ASSERT_NE(last_cmd_pub, 0);
   // The last command reaches the bus at the first transport cycle after it was published.
-  fi::MotorStates s;
-  std::int64_t sent_at = 0;
   const std::int64_t stop_at = wait_all_timed_out(*states, 2000ms);
-  (void)s;
-  sent_at = (last_cmd_pub / kPeriodNs + 1) * kPeriodNs;  // bound from above by the next 1 ms grid point
   ASSERT_NE(stop_at, 0) << "motors never reported the watchdog timeout";
   const double elapsed_ms = static_cast<double>(stop_at - last_cmd_pub) * 1e-6;
   std::printf("supervisor killed: motors in watchdog timeout %.2f ms after the last vetted command\n",
               elapsed_ms);
-  (void)sent_at;
   // Timeout 50 ms + one cycle; + 1 cycle for the transport to send the last command; + 5 ms: the simulator
   // runs up to a few ms behind real time on this loaded VM (its LoopStats report it).
   EXPECT_LE(elapsed_ms, 50.0 + 2.0 + 5.0);
@@ -266,12 +259,11 @@ TEST_F(StackTest, TransportKilledEveryMotorStopsThroughTheFirmwareWatchdog) {
   launch_and_wait_running(dep.path, 4, "leg");
   std::this_thread::sleep_for(500ms);
   fi::MotorStates s;
-  while (states->take(s)) {
-  }
+  std::int64_t last_sample = 0;
+  while (states->take(s)) last_sample = std::max(last_sample, s.sample_time_ns);
   ASSERT_EQ(::kill(launch_->pids().at("focrt-can-transport"), SIGKILL), 0);
   const std::int64_t killed = focrt::rt::now_ns();
   std::this_thread::sleep_for(5ms);
-  std::int64_t last_sample = 0;
   while (states->take(s)) last_sample = std::max(last_sample, s.sample_time_ns);
   // Nothing reaches the motors now. The test becomes a host on the simulated bus and only queries
   // (no command: a query never feeds the watchdog), every millisecond, until both report mode 11.
