@@ -26,3 +26,4 @@ foreach(f ${extra_lists})
   include(${f})  # one file per image family, e.g. firmware_selftest.cmake
 endforeach()
 focrt_add_qemu_test(IMAGE libs_selftest)
+focrt_add_qemu_test(IMAGE fw_can_selftest)
