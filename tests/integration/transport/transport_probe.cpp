@@ -1,6 +1,7 @@
 // A stand-in for the supervisor and for a reader of MotorStates, as its own process (a process registered
 // with RouDi is signalled when RouDi stops, so the test process itself never registers).
 //   transport_probe ROBOT hold ID POSITION_RAD SECONDS   publish a position hold each ms, report the states
+//                                                        and the simulator's truth (SimTruth)
 //   transport_probe ROBOT watch SECONDS                   read MotorStates only, report the last ones
 //   transport_probe ROBOT diag ID "LINE"                  one DiagnosticRequest, report the reply
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
+#include "focrt/sim/sim_truth.hpp"
 
 namespace fi = focrt::interfaces;
 using focrt::rt::now_ns;
@@ -33,12 +35,16 @@ int main(int argc, char** argv) {
     const double target = hold && argc > 4 ? std::atof(argv[4]) : 0.0;
     const double seconds = std::atof(argv[hold ? 5 : 3]);
     auto cmds = focrt::ipc::Publisher<fi::MotorCommands>::create(robot);
-    if (!cmds) return 3;
+    auto truth = focrt::ipc::Subscriber<focrt::sim::SimTruth>::create(robot, {.queue_capacity = 1});
+    if (!cmds || !truth) return 3;
+    focrt::sim::SimTruth last_truth{};
+    std::uint64_t truths = 0;
     fi::MotorStates last{};
     std::uint64_t received = 0;
     const std::int64_t end = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
     std::uint64_t seq = 0;
     while (now_ns() < end) {
+      truths += truth->take_latest(last_truth);
       fi::MotorStates s;
       if (states->take_latest(s) > 0) {
         last = s;
@@ -65,6 +71,9 @@ int main(int argc, char** argv) {
     std::printf("RECEIVED %llu seq %llu gaps %llu\n", static_cast<unsigned long long>(received),
                 static_cast<unsigned long long>(last.seq),
                 static_cast<unsigned long long>(states->sequence_gaps()));
+    for (std::uint32_t i = 0; i < last_truth.motor_count && truths > 0; ++i) {
+      std::printf("TRUTH %d position %.5f\n", last_truth.joints[i].id, last_truth.joints[i].position_rad);
+    }
     for (std::uint32_t i = 0; i < last.motor_count; ++i) {
       const auto& m = last.motors[i];
       std::printf("MOTOR %d mode %d fault %d stale %d position %.5f velocity %.5f\n", m.id,

@@ -1,7 +1,8 @@
 // The real focrt-motor-sim and focrt-can-transport binaries on a simulated bus with a private RouDi:
 // vetted commands published in shared memory move the simulated motor, the diagnostic proxy reaches the
 // firmware console, the firmware watchdog stops the motor once commands cease (the transport only
-// queries), and SIGTERM ends both processes cleanly leaving no bus segment behind.
+// queries), the simulator publishes the true joint angle, and SIGTERM ends both processes cleanly leaving no
+// bus segment behind.
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -144,6 +145,10 @@ TEST(TransportProcess, CommandsMoveTheSimulatedMotorDiagnosticsReachItAndSigterm
     EXPECT_EQ(field(h, "mode"), 10.0) << h;
     EXPECT_NEAR(field(h, "position"), 0.5, 0.05) << h;
     EXPECT_EQ(field(h, "stale"), 0.0) << h;
+    // The simulator's truth (SimTruth) agrees with what the encoder reported through the transport.
+    std::smatch truth;
+    ASSERT_TRUE(std::regex_search(h, truth, std::regex("TRUTH 1 position (-?[0-9.]+)"))) << h;
+    EXPECT_NEAR(std::stod(truth[1]), field(h, "position"), 0.01) << h;
 
     // No more commands: the transport only queries, so the firmware watchdog (0.05 s) ends position mode.
     Child watch({FOCRT_TRANSPORT_PROBE, robot, "watch", "0.4"}, "/tmp/focrt_tp_watch_" + tag);
