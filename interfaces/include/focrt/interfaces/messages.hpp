@@ -6,9 +6,10 @@
 // anything else that refers to memory outside the struct.
 //
 // Units are in the field names. Times are CLOCK_MONOTONIC nanoseconds (`_ns`). Positions, velocities and
-// torques in MotorStates/MotorCommands are at the controller's output shaft, in the controller's own sign
-// convention (what the moteus register protocol reports, converted from revolutions to radians); the
-// deployment's direction and gear ratio map them to joints (JointCommands are in joint space).
+// torques in every message (MotorStates, JointCommands, MotorCommands) are in joint space: radians and
+// N·m at the joint, with the deployment's direction and gear ratio already applied. focrt-can-transport is
+// the only place that converts to and from the controllers' own units (revolutions at the motor's output
+// shaft, moteus sign convention): libs/transport/include/focrt/transport/units.hpp.
 #pragma once
 
 #include <array>
