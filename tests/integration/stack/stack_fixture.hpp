@@ -92,8 +92,10 @@ class Launch {
   Launch(const std::string& deployment, const std::string& log_dir, std::vector<std::string> extra = {}) {
     log_dir_ = log_dir;
     stderr_path_ = log_dir + "/launch.stderr";
-    std::vector<std::string> args{"launch", deployment,  "--log-dir",
-                                  log_dir,  "--bin-dir", FOCRT_APPS_DIR "/focrt"};
+    std::vector<std::string> args{"launch",         deployment,
+                                  "--log-dir",      log_dir,
+                                  "--bin-dir",      FOCRT_APPS_DIR "/focrt",
+                                  "--roudi-config", FOCRT_CONFIG_DIR "/roudi.toml"};
     args.insert(args.end(), extra.begin(), extra.end());
     auto s = group_.start(focrt::robot::ChildSpec{"focrt", FOCRT_CLI, args, stderr_path_, {}});
     started_ = s.ok();
