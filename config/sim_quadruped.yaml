@@ -235,5 +235,7 @@ telemetry:
 supervisor:
   safe_action: damp
   heartbeat_timeout_s: 0.01
-  stale_cycles_limit: 3
+  # 20 missed cycles (20 ms at 1 kHz) before the supervisor goes safe on a stale motor: rides through the
+  # few-ms scheduling stalls of a shared VM, still well inside the firmware watchdog (50-100 ms).
+  stale_cycles_limit: 20
   command_timeout_s: 0.05

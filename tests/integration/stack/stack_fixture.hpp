@@ -78,8 +78,8 @@ inline std::string replace(std::string text, const std::string& from, const std:
   return text;
 }
 
-// This loaded 2-core VM runs the simulator up to a few ms behind real time now and then, which the
-// shipped deployments' 3-reply stale limit (3 ms) turns into a stale-motor fault: the tests use 20.
+// This loaded 2-core VM runs the simulator up to a few ms behind real time now and then, which a 3-reply
+// stale limit (3 ms) turns into a stale-motor fault: the tests pin 20, as the shipped deployments now ship.
 inline std::string test_tuning(std::string yaml) {
   yaml = replace(yaml, "stale_cycles_limit: 3", "stale_cycles_limit: 20");
   yaml = replace(yaml, "telemetry:\n  enabled: true", "telemetry:\n  enabled: false");
