@@ -10,10 +10,12 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
 #include "focrt/ipc/channel.hpp"
+#include "iceoryx_hoofs/log/logmanager.hpp"
 #include "iceoryx_posh/runtime/posh_runtime.hpp"
 
 extern char** environ;
@@ -61,6 +63,11 @@ rt::Status init_runtime(const std::string& app_name, std::chrono::milliseconds w
   if (!wait_for(wait_for_roudi, true)) {
     return rt::Status::failure(app_name + ": " + roudi_not_running_message() + " (waited " +
                                std::to_string(wait_for_roudi.count()) + " ms for " + kRoudiSocketPath + ")");
+  }
+  // iceoryx logs every registration at debug level; a focrt process shows only its warnings and errors
+  // unless FOCRT_IOX_DEBUG is set.
+  if (std::getenv("FOCRT_IOX_DEBUG") == nullptr) {
+    iox::log::LogManager::GetLogManager().SetDefaultLogLevel(iox::log::LogLevel::kWarn);
   }
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Warray-bounds"
