@@ -229,12 +229,16 @@ TEST(RobotSupervisor, LimitCodesAboveNinetySixAreNotFaults) {
 
 TEST(RobotSupervisor, StaleMotorBeyondTheLimitFaults) {
   Running r(load("sim_leg.yaml"));
+  const auto limit = static_cast<std::uint32_t>(r.d.supervisor.stale_cycles_limit);
+  ASSERT_GT(limit, 1u);
   auto s = states(r.d, ++r.seq, 0);
   s.motors[0].stale = 1;
-  s.motors[0].consecutive_missed_replies = 2;
+  s.motors[0].consecutive_missed_replies =
+      static_cast<decltype(s.motors[0].consecutive_missed_replies)>(limit - 1);
   EXPECT_FALSE(r.sup.on_motor_states(s, 0, r.out));
   s.seq = ++r.seq;
-  s.motors[0].consecutive_missed_replies = 3;  // stale_cycles_limit
+  s.motors[0].consecutive_missed_replies =
+      static_cast<decltype(s.motors[0].consecutive_missed_replies)>(limit);
   EXPECT_TRUE(r.sup.on_motor_states(s, 0, r.out));
   EXPECT_EQ(r.sup.fault_reason(), fi::FaultReason::kMotorStale);
   EXPECT_EQ(r.sup.faulted_motor_id(), r.d.motors[0].id);
