@@ -233,6 +233,7 @@ int main(int argc, char** argv) {
   // ---- deactivate: the motors are left stopped, whatever the supervisor last commanded.
   notifier.stopping();
   const std::size_t stopped = t.send_stop_all();
+  focrt::rt::leave_realtime();
   const auto& c = t.counters();
   std::printf(
       "%s: stopped %zu/%zu motors; cycles %llu overruns %llu missed periods %llu; frames %llu (commands "

@@ -26,18 +26,6 @@
 
 namespace {
 
-// Deactivate: back to SCHED_OTHER on every CPU before the shutdown path. Exit-time work (iceoryx teardown,
-// a sanitizer's leak check, whose helper thread the busy-waiting main thread would otherwise starve on the
-// one pinned CPU) must not run at real-time priority.
-void leave_realtime() {
-  sched_param p{};
-  (void)sched_setscheduler(0, SCHED_OTHER, &p);
-  cpu_set_t all;
-  CPU_ZERO(&all);
-  for (int c = 0; c < CPU_SETSIZE; ++c) CPU_SET(c, &all);
-  (void)sched_setaffinity(0, sizeof(all), &all);
-}
-
 constexpr const char* kName = "focrt-impedance";
 using namespace focrt;
 
@@ -170,7 +158,7 @@ int main(int argc, char** argv) {
 #if FOCRT_APP_ALLOC_GUARD
   allocations = static_cast<long long>(guard.allocations());
 #endif
-  leave_realtime();
+  rt::leave_realtime();
   // Tell the supervisor at once that no more commands will come (it takes the safe action).
   hb_pub->publish_with([&](interfaces::ControllerHeartbeat& hb) {
     hb.healthy = 0;

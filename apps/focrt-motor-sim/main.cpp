@@ -249,6 +249,7 @@ int main(int argc, char** argv) {
 
   // ---- deactivate
   r.stop();
+  focrt::rt::leave_realtime();
   const auto& s = r.stats();
   const double wall_s = static_cast<double>(focrt::rt::now_ns() - start_ns) * 1e-9;
   std::printf(

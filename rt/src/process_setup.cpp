@@ -149,4 +149,13 @@ RtSetupReport setup_realtime(const RtConfig& config) {
   return report;
 }
 
+void leave_realtime() noexcept {
+  sched_param p{};
+  (void)sched_setscheduler(0, SCHED_OTHER, &p);
+  cpu_set_t all;
+  CPU_ZERO(&all);
+  for (int c = 0; c < CPU_SETSIZE; ++c) CPU_SET(c, &all);
+  (void)sched_setaffinity(0, sizeof(all), &all);
+}
+
 }  // namespace focrt::rt

@@ -115,6 +115,27 @@ TEST(ProcessSetup, PrivilegedProcessGetsSchedFifoAndTheAffinityAsked) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
+TEST(ProcessSetup, LeaveRealtimeRestoresSchedOtherOnEveryCpu) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    RtConfig c = fifo_config(10);
+    c.cpu = 0;
+    const RtSetupReport r = setup_realtime(c);
+    if (!r.ok || !r.realtime) _exit(10);
+    leave_realtime();
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    sched_getaffinity(0, sizeof(set), &set);
+    const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    _exit(sched_getscheduler(0) == SCHED_OTHER && CPU_COUNT(&set) == cpus ? 0 : 12);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 10) GTEST_SKIP() << "this machine does not allow SCHED_FIFO for this user";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
 TEST(ProcessSetup, NonexistentCpuIsAnErrorThatNamesTheCpu) {
   const pid_t pid = fork();
   if (pid == 0) {

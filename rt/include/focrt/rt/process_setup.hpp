@@ -43,6 +43,12 @@ bool non_rt_allowed_by_env();
 
 [[nodiscard]] RtSetupReport setup_realtime(const RtConfig& config);
 
+// Deactivate: back to SCHED_OTHER on every CPU for the calling thread, before the shutdown path.
+// Exit-time work (iceoryx teardown, a sanitizer's leak check, whose helper thread a busy main thread would
+// otherwise starve on the one pinned CPU) must not run at real-time priority. Never fails loudly: a
+// process that could not become real-time has nothing to undo.
+void leave_realtime() noexcept;
+
 // Touches `bytes` of stack below the caller so the loop never page-faults on its stack.
 void prefault_stack(std::size_t bytes) noexcept;
 
