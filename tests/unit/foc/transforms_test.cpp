@@ -118,14 +118,25 @@ TYPED_TEST(TransformsTest, QAxisLeadsDAxisByNinetyDegrees) {
   EXPECT_NEAR(q_dir.beta, T(std::sin(theta + test::kPiD / 2.0)), tol<T>());
 }
 
-TYPED_TEST(TransformsTest, ParkWithSinCosEqualsParkWithAngle) {
+// Geometry, not the code's other overload: a stationary vector of magnitude m at angle phi, seen from a
+// frame turned by theta, has components (m cos(phi - theta), m sin(phi - theta)). Both Park overloads must
+// give exactly that.
+TYPED_TEST(TransformsTest, BothParkOverloadsRotateTheVectorIntoTheTurnedFrame) {
   using T = TypeParam;
-  const AlphaBeta<T> x{T(1.25), T(-3.5)};
-  const T theta = T(2.2);
-  const Dq<T> a = park(x, theta);
-  const Dq<T> b = park(x, std::sin(theta), std::cos(theta));
-  EXPECT_EQ(a.d, b.d);
-  EXPECT_EQ(a.q, b.q);
+  const double m = 3.7;
+  for (const double phi : {-2.9, -0.4, 0.0, 1.1, 2.6}) {
+    for (const double theta : {-3.0, -1.0, 0.0, 0.7, 2.2, 6.0}) {
+      const AlphaBeta<T> x{T(m * std::cos(phi)), T(m * std::sin(phi))};
+      const double d = m * std::cos(phi - theta);
+      const double q = m * std::sin(phi - theta);
+      const Dq<T> a = park(x, T(theta));
+      const Dq<T> b = park(x, T(std::sin(theta)), T(std::cos(theta)));
+      EXPECT_NEAR(a.d, d, 10 * tol<T>());
+      EXPECT_NEAR(a.q, q, 10 * tol<T>());
+      EXPECT_NEAR(b.d, d, 10 * tol<T>());
+      EXPECT_NEAR(b.q, q, 10 * tol<T>());
+    }
+  }
 }
 
 }  // namespace
