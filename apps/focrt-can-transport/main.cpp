@@ -21,6 +21,7 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/periodic_loop.hpp"
 #include "focrt/rt/process_setup.hpp"
@@ -28,6 +29,9 @@
 #include "focrt/rt/systemd_notify.hpp"
 #include "focrt/transport/cycle.hpp"
 #include "focrt/transport/setup.hpp"
+#if FOCRT_APP_ALLOC_GUARD
+#include "focrt/rt/alloc_guard.hpp"
+#endif
 
 namespace {
 
@@ -44,17 +48,6 @@ const char* kUsage =
     "  --wire compact|float   register resolutions on the cyclic frames (default compact: int16)\n"
     "  --bus-wait S           wait up to S seconds for focrt-motor-sim's simulated buses (default 10)\n"
     "  --verbose              print a line per second\n";
-
-focrt::interfaces::LatencySummary summary(const focrt::rt::LatencyHistogram& h) {
-  fi::LatencySummary s;
-  s.count = h.count();
-  s.p50_ns = h.percentile_ns(0.5);
-  s.p99_ns = h.percentile_ns(0.99);
-  s.p999_ns = h.percentile_ns(0.999);
-  s.max_ns = h.max_ns();
-  s.mean_ns = h.mean_ns();
-  return s;
-}
 
 }  // namespace
 
@@ -182,6 +175,9 @@ int main(int argc, char** argv) {
   const std::int64_t start_ns = focrt::rt::now_ns();
   std::int64_t next_stats_ns = start_ns + 1'000'000'000;
   auto& t = *cycle;
+#if FOCRT_APP_ALLOC_GUARD
+  focrt::rt::AllocationGuard guard;
+#endif
   loop.run([&](const focrt::rt::CycleInfo& info) {
     if (cmd_sub->take_latest(commands) > 0) t.offer_commands(commands);
     // The reply deadline counts from when the queries actually left (a late wake-up still gets the full
@@ -212,8 +208,8 @@ int main(int argc, char** argv) {
       stats.missed_periods = lc.missed_periods;
       stats.deadline_misses = t.counters().missed_replies;
       stats.dropped_samples = cmd_sub->sequence_gaps();
-      stats.wake_latency = summary(loop.wake_latency());
-      stats.cycle_time = summary(loop.cycle_time());
+      stats.wake_latency = focrt::robot::summarize(loop.wake_latency());
+      stats.cycle_time = focrt::robot::summarize(loop.cycle_time());
       stats.cycle_time_buckets = loop.cycle_time().buckets();
       stats_pub->publish(stats);
       if (verbose) {
@@ -231,6 +227,10 @@ int main(int argc, char** argv) {
   });
 
   // ---- deactivate: the motors are left stopped, whatever the supervisor last commanded.
+  long long allocations = -1;
+#if FOCRT_APP_ALLOC_GUARD
+  allocations = static_cast<long long>(guard.allocations());
+#endif
   notifier.stopping();
   const std::size_t stopped = t.send_stop_all();
   focrt::rt::leave_realtime();
@@ -253,5 +253,14 @@ int main(int argc, char** argv) {
       static_cast<long long>(loop.wake_latency().percentile_ns(0.99) / 1000),
       static_cast<long long>(loop.cycle_time().percentile_ns(0.99) / 1000),
       static_cast<long long>(loop.cycle_time().max_ns() / 1000));
+  focrt::robot::LoopFigures fig;
+  fig.cycles = loop.counters().cycles;
+  fig.overruns = loop.counters().overruns;
+  fig.missed_periods = loop.counters().missed_periods;
+  fig.deadline_misses = c.missed_replies;
+  fig.dropped_samples = cmd_sub->sequence_gaps();
+  fig.realtime = report.realtime;
+  fig.period_ns = opt.period_ns;
+  focrt::robot::print_exit_line(stderr, kProcess, fig, allocations);
   return 0;
 }

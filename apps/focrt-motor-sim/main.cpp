@@ -22,12 +22,16 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/sim/sim_rig.hpp"
 #include "focrt/sim/sim_runner.hpp"
 #include "focrt/sim/sim_truth.hpp"
+#if FOCRT_APP_ALLOC_GUARD
+#include "focrt/rt/alloc_guard.hpp"
+#endif
 
 namespace {
 
@@ -42,17 +46,6 @@ const char* kUsage =
     "  --pwm-rate HZ         override simulation.pwm_rate_hz (15000-60000, whole periods per ms)\n"
     "  --no-ipc              do not publish SimTruth / LoopStats (runs without RouDi)\n"
     "  --verbose             print a line per second\n";
-
-fi::LatencySummary summary(const focrt::rt::LatencyHistogram& h) {
-  fi::LatencySummary s;
-  s.count = h.count();
-  s.p50_ns = h.percentile_ns(0.5);
-  s.p99_ns = h.percentile_ns(0.99);
-  s.p999_ns = h.percentile_ns(0.999);
-  s.max_ns = h.max_ns();
-  s.mean_ns = h.mean_ns();
-  return s;
-}
 
 }  // namespace
 
@@ -143,7 +136,11 @@ int main(int argc, char** argv) {
     tx.push_back(std::move(owner.bus));
     rx.push_back(std::move(reader.bus));
   }
-  auto runner = focrt::sim::SimRunner::create(**rig, std::move(rx), std::move(tx));
+  focrt::sim::SimRunnerOptions runner_options;
+#if FOCRT_APP_ALLOC_GUARD
+  runner_options.thread_allocation_count = &focrt::rt::AllocationGuard::thread_allocation_count;
+#endif
+  auto runner = focrt::sim::SimRunner::create(**rig, std::move(rx), std::move(tx), runner_options);
   if (!runner) {
     std::fprintf(stderr, "%s: %s\n", kProcess, runner.error().c_str());
     return 1;
@@ -201,6 +198,9 @@ int main(int argc, char** argv) {
   const std::int64_t start_ns = focrt::rt::now_ns();
   std::int64_t next_stats_ns = start_ns + 1'000'000'000;
   focrt::rt::StopFlag& stop = focrt::rt::process_stop_flag();
+#if FOCRT_APP_ALLOC_GUARD
+  focrt::rt::AllocationGuard guard;  // the stepping thread, from its first chunk on
+#endif
   r.run(stop, [&](const focrt::sim::ChunkInfo& info) {
     if (truth_pub) {
       truth_pub->publish_with([&](focrt::sim::SimTruth& t) {
@@ -230,8 +230,8 @@ int main(int argc, char** argv) {
       stats.overruns = s.late_chunks;
       stats.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
       stats.dropped_samples = s.rx_ring_overflows;
-      stats.wake_latency = summary(r.lag());
-      stats.cycle_time = summary(r.compute_time());
+      stats.wake_latency = focrt::robot::summarize(r.lag());
+      stats.cycle_time = focrt::robot::summarize(r.compute_time());
       stats.cycle_time_buckets = r.compute_time().buckets();
       if (stats_pub) stats_pub->publish(stats);
       if (verbose) {
@@ -248,7 +248,12 @@ int main(int argc, char** argv) {
   });
 
   // ---- deactivate
+  long long allocations = -1;
+#if FOCRT_APP_ALLOC_GUARD
+  allocations = static_cast<long long>(guard.allocations());
+#endif
   r.stop();
+  if (allocations >= 0) allocations += r.receiver_allocations();
   focrt::rt::leave_realtime();
   const auto& s = r.stats();
   const double wall_s = static_cast<double>(focrt::rt::now_ns() - start_ns) * 1e-9;
@@ -267,5 +272,13 @@ int main(int argc, char** argv) {
       static_cast<long long>(r.compute_time().percentile_ns(0.99) / 1000),
       static_cast<unsigned long long>(s.frames_in), static_cast<unsigned long long>(s.replies_out),
       static_cast<unsigned long long>(s.rx_ring_overflows));
+  focrt::robot::LoopFigures fig;
+  fig.cycles = s.chunks;
+  fig.overruns = s.late_chunks;
+  fig.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
+  fig.dropped_samples = s.rx_ring_overflows;
+  fig.realtime = report.realtime;
+  fig.period_ns = stats.period_ns;
+  focrt::robot::print_exit_line(stderr, kProcess, fig, allocations);
   return 0;
 }

@@ -82,6 +82,8 @@ void SimRunner::receive_loop(std::size_t bus) {
   }
   Ring& ring = *rings_[bus];
   can::Received r;
+  const auto count = options_.thread_allocation_count;
+  const std::uint64_t allocations_before = count ? count() : 0;
   while (!stopping_.load(std::memory_order_acquire)) {
     // Bounded waits only so stop() is noticed; the bus wakes us the moment a frame is published.
     if (rx_[bus]->receive(r, std::chrono::milliseconds(50)) != can::Status::kOk) continue;
@@ -95,6 +97,7 @@ void SimRunner::receive_loop(std::size_t bus) {
     ring.head.store(head + 1, std::memory_order_release);
     notify();
   }
+  if (count) receiver_allocations_.fetch_add(count() - allocations_before, std::memory_order_relaxed);
 }
 
 std::size_t SimRunner::serve_pending() noexcept {

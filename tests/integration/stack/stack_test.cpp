@@ -405,7 +405,8 @@ TEST(StackLifecycle, SigtermStopsEverythingAndLeavesNothingBehindAndLoopsAllocat
   const auto shm_before = dir_entries("/dev/shm");
   const std::string logs = make_log_dir();
   std::map<std::string, pid_t> pids;
-  std::string sup_log, imp_log, launch_err;
+  std::map<std::string, std::string> rt_logs;  // every RT process's log
+  std::string launch_err;
   {
     Launch l(dep.path, logs);
     ASSERT_TRUE(l.wait_started(4)) << l.stderr_text();
@@ -414,8 +415,8 @@ TEST(StackLifecycle, SigtermStopsEverythingAndLeavesNothingBehindAndLoopsAllocat
     const auto status = l.stop();
     ASSERT_TRUE(status.has_value());
     EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << l.stderr_text();
-    sup_log = l.log("focrt-supervisor");
-    imp_log = l.log("focrt-impedance");
+    for (const char* p : {"focrt-motor-sim", "focrt-can-transport", "focrt-supervisor", "focrt-impedance"})
+      rt_logs[p] = l.log(p);
     launch_err = l.stderr_text();
   }
   for (const auto& [name, pid] : pids)
@@ -435,13 +436,14 @@ TEST(StackLifecycle, SigtermStopsEverythingAndLeavesNothingBehindAndLoopsAllocat
   for (const char* app : {"focrt-supervisor-leg", "focrt-impedance-leg"}) {
     EXPECT_NE(::stat((std::string("/tmp/") + app).c_str(), &st), 0) << app << "'s socket is still there";
   }
-  // The RT loops' allocation counts after activation (robot/loop_report.hpp exit lines).
-  const std::regex re("loop_allocations=(-?\\d+)");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(sup_log, m, re)) << sup_log;
-  EXPECT_EQ(m[1], "0") << sup_log;
-  ASSERT_TRUE(std::regex_search(imp_log, m, re)) << imp_log;
-  EXPECT_EQ(m[1], "0") << imp_log;
+  // The RT loops' allocation counts after activation (robot/loop_report.hpp exit lines), for every RT
+  // process; motor-sim's count includes its bus receiver threads.
+  for (const auto& [name, log] : rt_logs) {
+    const std::regex re(name + ": exit: .*loop_allocations=(-?\\d+)");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(log, m, re)) << name << ":\n" << log;
+    EXPECT_EQ(m[1], "0") << name << ":\n" << log;
+  }
   std::system(("rm -rf '" + logs + "'").c_str());
 }
 

@@ -28,6 +28,10 @@ namespace focrt::sim {
 struct SimRunnerOptions {
   std::int64_t chunk_ns = 1'000'000;
   std::int64_t resync_ns = 100'000'000;  // behind by more than this: re-anchor the grid
+  // The calling thread's heap-allocation count so far (rt::AllocationGuard::thread_allocation_count in an
+  // app built with the counting allocator; null: not counted). Each receiver thread reads it once its loop
+  // is set up and again when it ends, so receiver_allocations() proves the receivers allocate nothing.
+  std::uint64_t (*thread_allocation_count)() noexcept = nullptr;
 };
 
 struct SimRunnerStats {
@@ -106,6 +110,11 @@ class SimRunner {
   void wait_until(std::int64_t t_ns, const rt::StopFlag& stop) noexcept;
 
   [[nodiscard]] const SimRunnerStats& stats() const noexcept { return stats_; }
+  // Heap allocations made by the receiver threads inside their loops (after stop(); -1 when
+  // options.thread_allocation_count is null).
+  [[nodiscard]] long long receiver_allocations() const noexcept {
+    return options_.thread_allocation_count ? static_cast<long long>(receiver_allocations_.load()) : -1;
+  }
   // Lateness of each chunk's start behind its release (how far behind real time), and compute time.
   [[nodiscard]] const rt::LatencyHistogram& lag() const noexcept { return lag_; }
   [[nodiscard]] const rt::LatencyHistogram& compute_time() const noexcept { return compute_; }
@@ -130,6 +139,7 @@ class SimRunner {
   std::vector<std::unique_ptr<Ring>> rings_;
   std::vector<std::thread> threads_;
   std::atomic<bool> stopping_{false};
+  std::atomic<std::uint64_t> receiver_allocations_{0};
   alignas(4) std::atomic<std::uint32_t> event_{0};  // futex word: bumped after every hand-over
   SimRunnerStats stats_{};
   rt::LatencyHistogram lag_;
