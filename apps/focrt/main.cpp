@@ -200,8 +200,19 @@ int cmd_launch(std::vector<std::string> args) {
     return 2;
   }
 
-  // 2. RouDi.
-  std::optional<ipc::RoudiProcess> roudi;
+  // 2. RouDi. Held by a function-local static that is constructed before the launcher's own iceoryx runtime
+  // (the --demo probe) and therefore destroyed after it: the runtime unregisters at exit while RouDi still
+  // runs, and only then is RouDi stopped (RouDi stopped first would wait for the registered launcher).
+  struct RoudiHolder {
+    std::optional<ipc::RoudiProcess> process;
+    ~RoudiHolder() {
+      if (!process) return;
+      if (auto s = process->stop(); !s)
+        std::fprintf(stderr, "focrt launch: stopping RouDi: %s\n", s.message().c_str());
+    }
+  };
+  static RoudiHolder roudi_holder;
+  std::optional<ipc::RoudiProcess>& roudi = roudi_holder.process;
   if (ipc::roudi_running()) {
     std::fprintf(stderr, "focrt launch: using the RouDi that is already running\n");
   } else {
@@ -250,7 +261,9 @@ int cmd_launch(std::vector<std::string> args) {
 
   // 4. Watch.
   std::optional<robot::StackProbe> probe;
+  bool runtime_registered = false;
   if (!failed && demo) {
+    runtime_registered = true;
     if (auto s = ipc::init_runtime("focrt-launch-" + d.robot + "-" + std::to_string(::getpid())); !s) {
       std::fprintf(stderr, "focrt launch: %s\n", s.message().c_str());
       failed = true;
@@ -302,9 +315,11 @@ int cmd_launch(std::vector<std::string> args) {
   if (probe) summary = probe->summary();
   probe.reset();
   const auto exits = read_exit_lines(log_dir, *plan);
-  if (roudi) {
+  // Without a runtime of our own RouDi can stop now; with one (probe), roudi_holder stops it after exit.
+  if (roudi && !runtime_registered) {
     if (auto s = roudi->stop(); !s)
       std::fprintf(stderr, "focrt launch: stopping RouDi: %s\n", s.message().c_str());
+    roudi.reset();
   }
   std::fprintf(stderr, "focrt launch: stopped\n");
   if (failed) status = 1;
