@@ -13,4 +13,4 @@ focrt_add_gtest(
           thermal_test.cpp
           fast_trig_test.cpp
           foc_step_test.cpp
-  LIBS focrt::foc)
+  LIBS focrt::foc focrt::motor)

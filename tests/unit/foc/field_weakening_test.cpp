@@ -1,6 +1,7 @@
 #include "focrt/foc/field_weakening.hpp"
 
 #include "foc_test_util.hpp"
+#include "focrt/motor/pmsm.hpp"
 
 namespace focrt::foc {
 namespace {
@@ -86,9 +87,38 @@ TYPED_TEST(FieldWeakeningTest, DisabledPassesCommandThrough) {
   EXPECT_NEAR(out.iq_limit_A, T(std::sqrt(91.0)), 10 * tol<T>());
 }
 
-TYPED_TEST(FieldWeakeningTest, LambdaEffectiveIsLambdaPlusLId) {
-  using T = TypeParam;
-  EXPECT_NEAR(lambda_effective_Wb(T(kLambda), T(kL), T(-20)), T(kLambda - kL * 20), tol<T>());
+// lambda_eff is the flux the q axis sees with a d-axis current: in steady state vq = R iq + w lambda_eff, so
+// holding vd = R id and vq = w lambda_eff(id) on a motor spun at constant speed must settle at exactly that
+// id with iq = 0. Checked on the RK4 PMSM plant of libs/motor (its own dq model, fed through the
+// stationary frame at every RK4 stage), not against the formula. Built from the bare lambda instead, vq is
+// w L |id| = 0.84 V too high and the current settles far from (id, 0), so the test tells the two apart.
+TEST(FieldWeakeningPlant, LambdaEffectiveIsTheFluxTheMotorShowsAtThatId) {
+  motor::MotorParams<double> p;
+  p.resistance_ohm = kR;
+  p.resistance_tempco_per_K = 0.0;
+  p.ld_H = kL;
+  p.lq_H = kL;
+  p.flux_linkage_Wb = kLambda;
+  p.pole_pairs = 7;
+  p.inertia_kgm2 = 1e-4;
+  const double w_mech = 200.0, w_e = w_mech * p.pole_pairs, id_target = -20.0;
+  auto settle = [&](double flux_for_vq) {
+    motor::Pmsm<double> m(p);
+    m.lock_speed(w_mech);
+    const double vd = kR * id_target, vq = w_e * flux_for_vq;
+    auto voltage = [&](const motor::PmsmState<double>& x) {
+      const double th = p.pole_pairs * x.theta_mech_rad;  // inverse Park at this RK4 stage's angle
+      return motor::AlphaBeta<double>{vd * std::cos(th) - vq * std::sin(th),
+                                      vd * std::sin(th) + vq * std::cos(th)};
+    };
+    for (int i = 0; i < 20000; ++i) m.substep(voltage, 0.0, 1e-6);  // 20 ms = 67 electrical time constants
+    return m.state();
+  };
+  const auto s = settle(lambda_effective_Wb(kLambda, kL, id_target));
+  EXPECT_NEAR(s.id_A, id_target, 0.01);
+  EXPECT_NEAR(s.iq_A, 0.0, 0.01);
+  const auto bare = settle(kLambda);  // ignoring the d-axis flux: the q-axis voltage is w L |id| too high
+  EXPECT_GT(std::hypot(bare.id_A - id_target, bare.iq_A), 1.0);
 }
 
 // Steady-state dq model written out here.
