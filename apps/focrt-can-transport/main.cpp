@@ -21,6 +21,7 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/app_options.hpp"
 #include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/periodic_loop.hpp"
@@ -38,17 +39,6 @@ namespace {
 constexpr const char* kProcess = "focrt-can-transport";
 namespace fi = focrt::interfaces;
 
-const char* kUsage =
-    "usage: focrt-can-transport --deployment FILE [options]\n"
-    "  --deployment FILE      the robot's YAML deployment (buses, motors, rates)\n"
-    "  --duration S           stop after S seconds (default: until SIGTERM/SIGINT)\n"
-    "  --deadline-fraction F  reply deadline after the queries are sent, as a fraction of the period\n"
-    "                         (default 0.6; never later than 0.9 of the period after the release)\n"
-    "  --stale-after N        flag a motor stale after N missed replies in a row (default 1)\n"
-    "  --wire compact|float   register resolutions on the cyclic frames (default compact: int16)\n"
-    "  --bus-wait S           wait up to S seconds for focrt-motor-sim's simulated buses (default 10)\n"
-    "  --verbose              print a line per second\n";
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,43 +46,28 @@ int main(int argc, char** argv) {
   double duration_s = 0.0;
   double deadline_fraction = 0.6;
   unsigned stale_after = 1;
-  bool float_wire = false;
+  std::string wire = "compact";
   double bus_wait_s = 10.0;
   bool verbose = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (a == "--deployment" && (v = next())) {
-      path = v;
-    } else if (a == "--duration" && (v = next())) {
-      duration_s = std::atof(v);
-    } else if (a == "--deadline-fraction" && (v = next())) {
-      deadline_fraction = std::atof(v);
-    } else if (a == "--stale-after" && (v = next())) {
-      stale_after = static_cast<unsigned>(std::strtoul(v, nullptr, 10));
-    } else if (a == "--wire" && (v = next())) {
-      float_wire = std::string(v) == "float";
-      if (!float_wire && std::string(v) != "compact") {
-        std::fprintf(stderr, "focrt-can-transport: --wire takes compact or float\n");
-        return 2;
-      }
-    } else if (a == "--bus-wait" && (v = next())) {
-      bus_wait_s = std::atof(v);
-    } else if (a == "--verbose") {
-      verbose = true;
-    } else if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else {
-      std::fprintf(stderr, "focrt-can-transport: unknown argument '%s'\n%s", a.c_str(), kUsage);
-      return 2;
-    }
-  }
-  if (path.empty() || !(deadline_fraction > 0.0 && deadline_fraction < 1.0) || stale_after == 0) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  focrt::robot::AppOptions cli(
+      kProcess,
+      "  Owns the deployment's CAN buses: each period sends every motor its newest vetted command and a\n"
+      "  query, collects the replies until the deadline and publishes one MotorStates.");
+  cli.add_deployment(&path)
+      .add_duration(&duration_s)
+      .add_double("--deadline-fraction", "F", &deadline_fraction,
+                  "reply deadline after the queries are sent, as a fraction of the period (default 0.6;\n"
+                  "                          never later than 0.9 of the period after the release)",
+                  0.05, 0.9)
+      .add_unsigned("--stale-after", "N", &stale_after,
+                    "flag a motor stale after N missed replies in a row (default 1)", 1)
+      .add_choice("--wire", {"compact", "float"}, &wire,
+                  "register resolutions on the cyclic frames (default compact: int16)")
+      .add_double("--bus-wait", "S", &bus_wait_s,
+                  "wait up to S seconds for focrt-motor-sim's simulated buses (default 10)", 0.0, 600.0)
+      .add_verbose(&verbose);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const bool float_wire = wire == "float";
 
   // ---- configure
   if (auto st = focrt::rt::install_stop_signal_handlers(); !st) {

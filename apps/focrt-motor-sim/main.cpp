@@ -22,6 +22,7 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/app_options.hpp"
 #include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/process_setup.hpp"
@@ -38,52 +39,30 @@ namespace {
 constexpr const char* kProcess = "focrt-motor-sim";
 namespace fi = focrt::interfaces;
 
-const char* kUsage =
-    "usage: focrt-motor-sim --deployment FILE [options]\n"
-    "  --deployment FILE     the robot's YAML deployment (every bus must be type: sim)\n"
-    "  --duration S          stop after S seconds (default: until SIGTERM/SIGINT)\n"
-    "  --plant-substeps N    RK4 substeps per PWM period in each motor plant (default 1)\n"
-    "  --pwm-rate HZ         override simulation.pwm_rate_hz (15000-60000, whole periods per ms)\n"
-    "  --no-ipc              do not publish SimTruth / LoopStats (runs without RouDi)\n"
-    "  --verbose             print a line per second\n";
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string path;
   double duration_s = 0.0;
-  int substeps = 1;
+  unsigned substeps_arg = 1;
   double pwm_rate = 0.0;
-  bool ipc = true;
+  bool no_ipc = false;
   bool verbose = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (a == "--deployment" && (v = next())) {
-      path = v;
-    } else if (a == "--duration" && (v = next())) {
-      duration_s = std::atof(v);
-    } else if (a == "--plant-substeps" && (v = next())) {
-      substeps = std::atoi(v);
-    } else if (a == "--pwm-rate" && (v = next())) {
-      pwm_rate = std::atof(v);
-    } else if (a == "--no-ipc") {
-      ipc = false;
-    } else if (a == "--verbose") {
-      verbose = true;
-    } else if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else {
-      std::fprintf(stderr, "%s: unknown argument '%s'\n%s", kProcess, a.c_str(), kUsage);
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  focrt::robot::AppOptions cli(
+      kProcess,
+      "  The robot's motor controllers, simulated (SIL firmware + plant per motor) on the deployment's\n"
+      "  simulated buses, paced to real time. Every bus must be type: sim.");
+  cli.add_deployment(&path)
+      .add_duration(&duration_s)
+      .add_unsigned("--plant-substeps", "N", &substeps_arg,
+                    "RK4 substeps per PWM period in each motor plant (default 1)", 1, 64)
+      .add_double("--pwm-rate", "HZ", &pwm_rate, "override simulation.pwm_rate_hz (whole periods per ms)",
+                  15000.0, 60000.0)
+      .add_flag("--no-ipc", &no_ipc, "do not publish SimTruth / LoopStats (runs without RouDi)")
+      .add_verbose(&verbose);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const bool ipc = !no_ipc;
+  const int substeps = static_cast<int>(substeps_arg);
 
   // ---- configure
   if (auto st = focrt::rt::install_stop_signal_handlers(); !st) {

@@ -3,6 +3,7 @@
 # state machine and command vetting, and the launcher's process supervision. Eigen fixed-size only.
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(focrt_robot STATIC
+  src/app_options.cpp
   src/impedance.cpp
   src/supervisor.cpp
   src/launcher.cpp
