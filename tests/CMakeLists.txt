@@ -32,6 +32,9 @@ function(focrt_add_bench)
   set_property(GLOBAL APPEND PROPERTY FOCRT_BENCHES ${B_NAME})
 endfunction()
 
+# Helpers the multi-process tests share (focrt::test_support).
+add_subdirectory(support)
+
 foreach(layer ${FOCRT_TEST_LAYERS})
   file(GLOB areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*)
   foreach(area ${areas})

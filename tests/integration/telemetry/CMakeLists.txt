@@ -11,7 +11,7 @@ target_link_libraries(telemetry_subscriber PRIVATE focrt::telemetry)
 
 focrt_add_gtest(NAME test_telemetry_dds LABEL integration RUN_SERIAL TIMEOUT 120
   SOURCES test_telemetry_dds.cpp
-  LIBS focrt::telemetry)
+  LIBS focrt::telemetry focrt::test_support)
 target_compile_definitions(test_telemetry_dds PRIVATE
   FOCRT_TELEMETRY_SUBSCRIBER="$<TARGET_FILE:telemetry_subscriber>"
   FOCRT_ROS2_JOINT_STATE_READER="$<TARGET_FILE:ros2_joint_state_reader>")
@@ -23,7 +23,7 @@ if(TARGET focrt-telemetry)
   target_link_libraries(shm_motor_states_publisher PRIVATE focrt::ipc)
   focrt_add_gtest(NAME test_telemetry_process LABEL integration RUN_SERIAL TIMEOUT 120
     SOURCES test_telemetry_process.cpp
-    LIBS focrt::ipc)
+    LIBS focrt::ipc focrt::test_support)
   target_compile_definitions(test_telemetry_process PRIVATE
     FOCRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FOCRT_TELEMETRY_BINARY="$<TARGET_FILE:focrt-telemetry>"

@@ -18,67 +18,18 @@
 #include <vector>
 
 #include "focrt/telemetry/bridge.hpp"
-
-extern char** environ;
+#include "focrt/test/child_process.hpp"
 
 namespace ft = focrt::telemetry;
 namespace fi = focrt::interfaces;
 
 namespace {
 
+using Child = focrt::test::ChildProcess;
+
 constexpr std::uint32_t kDomain = 50;
 
 // A child process whose stdout goes to a file the test reads.
-class Child {
- public:
-  explicit Child(std::vector<std::string> args) {
-    out_path_ = "/tmp/focrt_tel_it_" + std::to_string(getpid()) + "_" + std::to_string(counter_++) + ".out";
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ok_ = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) == 0;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::remove(out_path_.c_str());
-  }
-  bool ok() const { return ok_; }
-  std::string output() const {
-    std::ifstream f(out_path_);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  }
-  bool wait_ready(double timeout_s) const {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < end) {
-      if (output().find("READY") != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
-  }
-  int wait_exit() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
- private:
-  static inline int counter_ = 0;
-  pid_t pid_ = -1;
-  bool ok_ = false;
-  bool reaped_ = false;
-  std::string out_path_;
-};
 
 std::string unique_robot(const char* tag) {
   return std::string(tag) + "_" + std::to_string(getpid());
@@ -138,9 +89,10 @@ TEST(TelemetryDds, SubscriberInAnotherProcessReceivesEveryOneKilohertzSampleInOr
   auto bridge = ft::Bridge::create(bridge_config(robot), &error);
   ASSERT_NE(bridge, nullptr) << error;
   Child sub(
-      {FOCRT_TELEMETRY_SUBSCRIBER, "seq", std::to_string(kDomain), robot, std::to_string(kSamples), "20"});
+      {FOCRT_TELEMETRY_SUBSCRIBER, "seq", std::to_string(kDomain), robot, std::to_string(kSamples), "20"}, {},
+      false);
   ASSERT_TRUE(sub.ok());
-  ASSERT_TRUE(sub.wait_ready(10.0));
+  ASSERT_TRUE(sub.wait_for_text("READY", 10.0));
   ASSERT_TRUE(wait_subscribers(*bridge, ft::TopicKind::kMotorStates, 1, 10.0));
 
   std::int64_t t = now_ns();
@@ -149,7 +101,7 @@ TEST(TelemetryDds, SubscriberInAnotherProcessReceivesEveryOneKilohertzSampleInOr
     sleep_until(t);
     bridge->on_motor_states(twelve_motor_sample(seq, t), now_ns());
   }
-  EXPECT_EQ(sub.wait_exit(), 0);
+  EXPECT_EQ(sub.wait_exit(120.0), 0);
   const auto& c = bridge->counters().motor_states;
   EXPECT_EQ(c.published, kSamples);
   EXPECT_EQ(c.write_failures, 0u);
@@ -176,9 +128,10 @@ TEST(TelemetryDds, IndependentRos2ReaderDecodesJointStatesAsTheDeploymentMapsThe
   auto bridge = ft::Bridge::create(c, &error);
   ASSERT_NE(bridge, nullptr) << error;
   constexpr int kSamples = 50;
-  Child reader({FOCRT_ROS2_JOINT_STATE_READER, std::to_string(kDomain), std::to_string(kSamples), "20"});
+  Child reader({FOCRT_ROS2_JOINT_STATE_READER, std::to_string(kDomain), std::to_string(kSamples), "20"}, {},
+               false);
   ASSERT_TRUE(reader.ok());
-  ASSERT_TRUE(reader.wait_ready(10.0));
+  ASSERT_TRUE(reader.wait_for_text("READY", 10.0));
   ASSERT_TRUE(wait_subscribers(*bridge, ft::TopicKind::kJointState, 1, 10.0));
 
   std::int64_t t = now_ns();
@@ -200,7 +153,7 @@ TEST(TelemetryDds, IndependentRos2ReaderDecodesJointStatesAsTheDeploymentMapsThe
     t += 10'000'000;
     sleep_until(t);
   }
-  EXPECT_EQ(reader.wait_exit(), 0);
+  EXPECT_EQ(reader.wait_exit(120.0), 0);
 
   std::istringstream lines(reader.output());
   std::string line;
@@ -261,9 +214,9 @@ TEST(TelemetryDds, LateSubscriberSeesTheLatestSupervisorStatusAndFault) {
   ASSERT_EQ(bridge->counters().supervisor_status.published, 6u);
 
   // Only now does the subscriber start.
-  Child late({FOCRT_TELEMETRY_SUBSCRIBER, "late", std::to_string(kDomain), robot, "10"});
+  Child late({FOCRT_TELEMETRY_SUBSCRIBER, "late", std::to_string(kDomain), robot, "10"}, {}, false);
   ASSERT_TRUE(late.ok());
-  EXPECT_EQ(late.wait_exit(), 0) << late.output();
+  EXPECT_EQ(late.wait_exit(120.0), 0) << late.output();
   EXPECT_NE(late.output().find("STATUS 6 4 1"), std::string::npos) << late.output();  // fault, motor fault
   EXPECT_NE(late.output().find("FAULT 1 7 33"), std::string::npos) << late.output();
 }
@@ -275,9 +228,10 @@ TEST_P(StalledSubscriber, DoesNotBlockTheBridgesWrites) {
   std::string error;
   auto bridge = ft::Bridge::create(bridge_config(robot), &error);
   ASSERT_NE(bridge, nullptr) << error;
-  Child stalled({FOCRT_TELEMETRY_SUBSCRIBER, "stall", std::to_string(kDomain), robot, "30", GetParam()});
+  Child stalled({FOCRT_TELEMETRY_SUBSCRIBER, "stall", std::to_string(kDomain), robot, "30", GetParam()}, {},
+                false);
   ASSERT_TRUE(stalled.ok());
-  ASSERT_TRUE(stalled.wait_ready(10.0));
+  ASSERT_TRUE(stalled.wait_for_text("READY", 10.0));
   ASSERT_TRUE(wait_subscribers(*bridge, ft::TopicKind::kMotorStates, 1, 10.0));
 
   // 5000 samples back to back, far more than any history depth involved.

@@ -18,76 +18,17 @@
 #include <vector>
 
 #include "focrt/ipc/runtime.hpp"
-
-extern char** environ;
+#include "focrt/test/child_process.hpp"
 
 namespace {
 
+using Child = focrt::test::ChildProcess;
+
 constexpr int kDomain = 51;
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-class Child {
- public:
-  Child(std::vector<std::string> args, const std::string& out_path) : out_(out_path) {
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ok_ = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) == 0;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::remove(out_.c_str());
-  }
-  bool ok() const { return ok_; }
-  std::string output() const { return slurp(out_); }
-  bool wait_for_text(const std::string& text, double timeout_s) const {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < end) {
-      if (output().find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
-  }
-  void signal(int sig) const { kill(pid_, sig); }
-  // Exit status, or -1 if it did not exit within timeout_s.
-  int wait_exit(double timeout_s) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    int status = 0;
-    while (std::chrono::steady_clock::now() < end) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        reaped_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return -1;
-  }
-  pid_t pid() const { return pid_; }
-
- private:
-  std::string out_;
-  pid_t pid_ = -1;
-  bool ok_ = false;
-  bool reaped_ = false;
-};
 
 // sim_quadruped.yaml with this test's robot name, DDS domain and the shipped loopback Cyclone file.
 std::string write_deployment(const std::string& robot) {
-  std::string yaml = slurp(std::string(FOCRT_SOURCE_DIR) + "/config/sim_quadruped.yaml");
+  std::string yaml = focrt::test::read_file(std::string(FOCRT_SOURCE_DIR) + "/config/sim_quadruped.yaml");
   yaml = std::regex_replace(yaml, std::regex("\nrobot: [a-z0-9_-]+"), "\nrobot: " + robot);
   yaml = std::regex_replace(yaml, std::regex("domain_id: [0-9]+"), "domain_id: " + std::to_string(kDomain));
   yaml = std::regex_replace(yaml, std::regex("cyclonedds_config: [^\n]+"),
@@ -149,7 +90,7 @@ TEST(TelemetryProcess, BridgesAOneKilohertzShmStreamToADdsSubscriberWholeAndStop
 
 TEST(TelemetryProcess, RefusesAPriorityAtOrAboveTheRtProcesses) {
   const std::string robot = "telprio" + std::to_string(getpid());
-  std::string yaml = slurp(write_deployment(robot));
+  std::string yaml = focrt::test::read_file(write_deployment(robot));
   // As high as the transport (80): must be refused.
   yaml = std::regex_replace(yaml, std::regex("\nprocesses:\n"),
                             "\nprocesses:\n  focrt-telemetry:\n    priority: 80\n");

@@ -3,7 +3,7 @@ if(TARGET focrt-can-transport AND TARGET focrt-motor-sim)
   add_executable(transport_probe transport_probe.cpp)
   target_link_libraries(transport_probe PRIVATE focrt::ipc focrt::sim)
   focrt_add_gtest(NAME test_transport_process LABEL integration RUN_SERIAL TIMEOUT 120
-                  SOURCES transport_process_test.cpp LIBS focrt::ipc focrt::can)
+                  SOURCES transport_process_test.cpp LIBS focrt::ipc focrt::can focrt::test_support)
   target_compile_definitions(test_transport_process PRIVATE
     FOCRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FOCRT_TRANSPORT_BINARY="$<TARGET_FILE:focrt-can-transport>"

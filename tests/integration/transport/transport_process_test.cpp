@@ -22,71 +22,14 @@
 
 #include "focrt/can/sim_bus.hpp"
 #include "focrt/ipc/runtime.hpp"
-
-extern char** environ;
+#include "focrt/test/child_process.hpp"
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-class Child {
- public:
-  Child(std::vector<std::string> args, const std::string& out_path) : out_(out_path) {
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ok_ = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) == 0;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::remove(out_.c_str());
-  }
-  bool ok() const { return ok_; }
-  std::string output() const { return slurp(out_); }
-  bool wait_for_text(const std::string& text, double timeout_s) const {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < end) {
-      if (output().find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return false;
-  }
-  void signal(int sig) const { kill(pid_, sig); }
-  int wait_exit(double timeout_s) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    int status = 0;
-    while (std::chrono::steady_clock::now() < end) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        reaped_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
-  }
-
- private:
-  std::string out_;
-  pid_t pid_ = -1;
-  bool ok_ = false;
-  bool reaped_ = false;
-};
+using Child = focrt::test::ChildProcess;
 
 std::string write_deployment(const std::string& robot) {
-  std::string yaml = slurp(std::string(FOCRT_SOURCE_DIR) + "/config/sim_single_motor.yaml");
+  std::string yaml = focrt::test::read_file(std::string(FOCRT_SOURCE_DIR) + "/config/sim_single_motor.yaml");
   yaml = std::regex_replace(yaml, std::regex("\nrobot: [a-z0-9_-]+"), "\nrobot: " + robot);
   const std::string path = "/tmp/focrt_tp_" + std::to_string(getpid()) + ".yaml";
   std::ofstream(path) << yaml;
