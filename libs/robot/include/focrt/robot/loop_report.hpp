@@ -16,6 +16,7 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/latency_histogram.hpp"
+#include "focrt/rt/loop_stats.hpp"
 
 namespace focrt::robot {
 
@@ -29,16 +30,7 @@ struct LoopFigures {
   std::int64_t period_ns = 0;
 };
 
-inline interfaces::LatencySummary summarize(const rt::LatencyHistogram& h) noexcept {
-  interfaces::LatencySummary s;
-  s.count = h.count();
-  s.p50_ns = h.percentile_ns(0.50);
-  s.p99_ns = h.percentile_ns(0.99);
-  s.p999_ns = h.percentile_ns(0.999);
-  s.max_ns = h.max_ns();
-  s.mean_ns = h.mean_ns();
-  return s;
-}
+using rt::summarize;  // rt/loop_stats.hpp: one LatencySummary from a histogram
 
 // RT: fills `out` completely (seq is the caller's).
 inline void fill_loop_stats(interfaces::LoopStats& out, std::string_view process, const LoopFigures& f,
