@@ -1,12 +1,15 @@
 // focrt-impedance: the controller (robot::ImpedanceController): joint-space spring-damper or Cartesian
 // impedance of the two-link leg, torque or moteus position-mode output (deployment `controller:`).
-//   subscribes: MotorStates (queue 1: always the newest)
+//   subscribes: MotorStates (queue 1: always the newest),
+//               JointSetpoints.vetted (queue 1, only when telemetry.setpoints_enabled: the supervisor's
+//               clamped copy of the DDS setpoints; never the raw JointSetpoints)
 //   publishes:  JointCommands, ControllerHeartbeat (every cycle), LoopStats.focrt-impedance (10 Hz)
 // Lifecycle: configure → activate (SCHED_FIFO from the process table) → data-triggered loop on MotorStates
 // → SIGTERM: publish an unhealthy heartbeat and no further commands (the supervisor takes the safe action).
 #include <sched.h>
 
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "focrt/config/deployment.hpp"
@@ -91,6 +94,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kName);
     return 1;
   }
+  // Setpoints disabled: no subscription at all. Enabled: read (not waited on) once per MotorStates cycle.
+  std::optional<ipc::Subscriber<interfaces::JointSetpoints>> sp_sub;
+  if (ctl.setpoints_enabled()) {
+    auto sub =
+        ipc::Subscriber<interfaces::JointSetpoints>::create(d.robot, {}, interfaces::kVettedSetpointsSuffix);
+    if (!sub) {
+      std::fprintf(stderr, "%s: %s\n", kName, sub.error().c_str());
+      return 1;
+    }
+    sp_sub.emplace(std::move(sub.value()));
+  }
   if (auto s = waiter->attach(*states_sub); !s) {
     std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
     return 1;
@@ -105,10 +119,12 @@ int main(int argc, char** argv) {
   if (!rep.message.empty()) std::fprintf(stderr, "%s\n", rep.message.c_str());
   rt::SystemdNotifier notifier;
   notifier.ready();
-  std::fprintf(stderr, "%s: running (robot %s, %s controller, %s)\n", kName, d.robot.c_str(),
-               ctl.cartesian() ? "cartesian" : "joint", rep.realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback");
+  std::fprintf(stderr, "%s: running (robot %s, %s controller, %s, setpoints %s)\n", kName, d.robot.c_str(),
+               ctl.cartesian() ? "cartesian" : "joint", rep.realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback",
+               ctl.setpoints_enabled() ? "enabled" : "disabled");
 
   interfaces::MotorStates states{};
+  interfaces::JointSetpoints setpoints{};
   std::uint64_t seq = 0, hb_seq = 0, stats_seq = 0;
   robot::LoopFigures fig;
   fig.period_ns = period_ns;
@@ -139,6 +155,7 @@ int main(int argc, char** argv) {
       [&](const rt::DataCycleInfo& info) {
         if (states_sub->take_latest(states) == 0) return;
         wake.record(info.wake_ns - states.publish_time_ns);
+        if (sp_sub && sp_sub->take_latest(setpoints) > 0) ctl.on_setpoints(setpoints);
         cmd_pub->publish_with([&](interfaces::JointCommands& out) {
           ctl.update(states, out);
           out.seq = ++seq;
@@ -173,5 +190,11 @@ int main(int argc, char** argv) {
   fig.deadline_misses = c.deadline_misses;
   fig.dropped_samples = states_sub->sequence_gaps();
   robot::print_exit_line(stderr, kName, fig, allocations);
+  if (ctl.setpoints_enabled()) {
+    std::fprintf(stderr, "%s: setpoints applied %llu, held for age %llu joint-cycles%s\n", kName,
+                 static_cast<unsigned long long>(ctl.setpoints_applied()),
+                 static_cast<unsigned long long>(ctl.setpoint_timeouts()),
+                 ctl.setpoint_mode() ? " (ended in setpoint mode)" : "");
+  }
   return 0;
 }

@@ -1,8 +1,11 @@
 // focrt-supervisor: FOC supervision and safety, the only publisher of MotorCommands (robot::Supervisor).
 //   subscribes: MotorStates (queue 1), JointCommands (queue 1), ControllerHeartbeat (queue 1),
-//               DiagnosticReply (configuring only)
+//               DiagnosticReply (configuring only),
+//               JointSetpoints (queue 1; only when telemetry.setpoints_enabled: raw DDS setpoints)
 //   publishes:  MotorCommands, SupervisorStatus (every cycle, history 1), LoopStats.focrt-supervisor (10 Hz),
-//               DiagnosticRequest (configuring only)
+//               DiagnosticRequest (configuring only),
+//               JointSetpoints.vetted (only when setpoints are enabled: clamped into the limits, for the
+//               controller)
 // Lifecycle: configure (deployment, ports) → push the motors' firmware keys through the transport's
 // diagnostic proxy and read them back, answering every MotorStates with stop commands meanwhile → activate
 // (SCHED_FIFO from the process table) → data-triggered loop on MotorStates + JointCommands → SIGTERM: stop
@@ -14,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "focrt/config/deployment.hpp"
@@ -109,6 +113,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kName);
     return 1;
   }
+  // Setpoints: ports exist only when the deployment enables them. The raw topic is read on each MotorStates
+  // wake-up, not attached to the WaitSet: a setpoint stream must never stand in for the transport's states
+  // (the loop's deadline is what detects a silent transport).
+  std::optional<ipc::Subscriber<interfaces::JointSetpoints>> sp_sub;
+  std::optional<ipc::Publisher<interfaces::JointSetpoints>> sp_pub;
+  if (d.telemetry.setpoints_enabled) {
+    auto sub = ipc::Subscriber<interfaces::JointSetpoints>::create(d.robot);
+    auto pub =
+        ipc::Publisher<interfaces::JointSetpoints>::create(d.robot, {}, interfaces::kVettedSetpointsSuffix);
+    if (!sub || !pub) {
+      std::fprintf(stderr, "%s: cannot create the setpoint ports\n", kName);
+      return 1;
+    }
+    sp_sub.emplace(std::move(sub.value()));
+    sp_pub.emplace(std::move(pub.value()));
+  }
   if (auto s = waiter->attach(*states_sub); !s) {
     std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
     return 1;
@@ -123,7 +143,17 @@ int main(int argc, char** argv) {
   interfaces::JointCommands cmds{};
   interfaces::ControllerHeartbeat hb{};
   interfaces::SupervisorStatus status{};
-  std::uint64_t out_seq = 0, status_seq = 0, stats_seq = 0;
+  interfaces::JointSetpoints sp_in{}, sp_out{};
+  std::uint64_t out_seq = 0, status_seq = 0, stats_seq = 0, sp_seq = 0;
+  // RT: vets the newest raw setpoint, if one arrived, and republishes it for the controller (a rejected
+  // one is not republished: the controller keeps, then holds, its previous reference).
+  auto vet_setpoints = [&] {
+    if (!sp_sub || sp_sub->take_latest(sp_in) == 0) return;
+    if (!sup.on_setpoints(sp_in, sp_out)) return;
+    sp_out.seq = ++sp_seq;
+    sp_out.publish_time_ns = rt::now_ns();
+    sp_pub->publish(sp_out);
+  };
   auto publish_out = [&](std::int64_t now) {
     out.seq = ++out_seq;
     out.publish_time_ns = now;
@@ -223,6 +253,7 @@ int main(int argc, char** argv) {
           new_states = true;
           wake.record(now - states.publish_time_ns);
           if (sup.on_motor_states(states, now, out)) publish_out(rt::now_ns());
+          vet_setpoints();
         }
         if (cmds_sub->take_latest(cmds) > 0) {
           if (sup.on_joint_commands(cmds, now, out)) publish_out(rt::now_ns());

@@ -17,6 +17,7 @@
 #include "focrt/rt/systemd_notify.hpp"
 #include "focrt/telemetry/bridge.hpp"
 #include "focrt/telemetry/deployment.hpp"
+#include "focrt/telemetry/setpoints.hpp"
 
 namespace focrt::telemetry_app {
 namespace {
@@ -65,14 +66,6 @@ void summary(const ft::BridgeCounters& c, std::uint64_t dropped) {
 
 int run_telemetry(const config::Deployment& d, const Options& opt) {
   // ---- configure
-  if (d.telemetry.setpoints_enabled) {
-    std::fprintf(
-        stderr,
-        "%s: telemetry.setpoints_enabled is true, but this build has no shared-memory set-point topic "
-        "for focrt-impedance to read, so DDS set-points could not reach the controller; set it to false\n",
-        kProcess);
-    return 1;
-  }
   if (auto problem = ft::telemetry_priority_problem(d)) {
     std::fprintf(stderr, "%s: %s\n", kProcess, problem->c_str());
     return 1;
@@ -102,6 +95,22 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
     ls.push_back(std::move(*s));
   }
 
+  // Setpoint input: only when the deployment enables it. Disabled means no DDS reader (the Bridge) and no
+  // shared-memory publisher here, so nothing can reach the supervisor or the controller.
+  std::optional<ipc::Publisher<fi::JointSetpoints>> sp_pub;
+  if (d.telemetry.setpoints_enabled) {
+    auto p = ipc::Publisher<fi::JointSetpoints>::create(robot);
+    if (!p) {
+      std::fprintf(stderr, "%s: %s\n", kProcess, p.error().c_str());
+      return 1;
+    }
+    sp_pub.emplace(std::move(p.value()));
+  }
+  ft::SetpointTranslator sp_in(ft::joints_from(d));
+  std::uint64_t sp_seq = 0, sp_publish_failures = 0;
+  std::int64_t sp_last_log_ns = 0;
+  std::uint64_t sp_rejected_unlogged = 0;
+
   std::string warning;
   const ft::BridgeConfig bc = ft::bridge_config_from(d, &warning);
   if (!warning.empty()) std::fprintf(stderr, "%s: warning: %s\n", kProcess, warning.c_str());
@@ -127,6 +136,9 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
   notifier.ready();
   std::fprintf(stderr, "%s: bridging robot '%s' to DDS domain %d (motor_states %.0f Hz); Ctrl-C to stop\n",
                kProcess, robot.c_str(), d.telemetry.domain_id, bc.motor_states_hz);
+  std::fprintf(stderr, "%s: setpoint input %s\n", kProcess,
+               sp_pub ? "ENABLED: DDS setpoints go to focrt-supervisor for vetting (JointSetpoints)"
+                      : "disabled (no DDS reader)");
 
   // ---- loop
   rt::LatencyHistogram work;  // time to drain one wake-up's samples
@@ -174,6 +186,29 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
         any = true;
       }
     }
+    if (sp_pub) {
+      bridge->take_setpoints([&](const focrt_msg_Setpoints& in) {
+        const std::int64_t t = ft::monotonic_now_ns();
+        fi::JointSetpoints out;
+        const ft::SetpointRejection r = sp_in.translate(in, t, out);
+        if (r != ft::SetpointRejection::kNone) {
+          // Logged, at most once a second (a flood of bad samples must not flood the log); all counted.
+          if (t - sp_last_log_ns >= 1'000'000'000) {
+            std::fprintf(stderr, "%s: setpoint seq %" PRIu64 " rejected: %s (entry %u)%s; not forwarded\n",
+                         kProcess, in.seq, ft::to_string(r), sp_in.last_rejected_index(),
+                         sp_rejected_unlogged > 0 ? " (+ earlier rejections not logged)" : "");
+            sp_last_log_ns = t;
+            sp_rejected_unlogged = 0;
+          } else {
+            ++sp_rejected_unlogged;
+          }
+          return;
+        }
+        out.seq = ++sp_seq;
+        out.publish_time_ns = ft::monotonic_now_ns();
+        if (!sp_pub->publish(out)) ++sp_publish_failures;
+      });
+    }
     const std::int64_t t1 = ft::monotonic_now_ns();
     if (any) {
       work.record(t1 - t0);
@@ -214,6 +249,18 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
   notifier.stopping();
   std::fprintf(stderr, "%s: stopped\n", kProcess);
   summary(bridge->counters(), dropped());
+  if (sp_pub) {
+    const ft::SetpointInputCounters& c = sp_in.counters();
+    std::fprintf(stderr,
+                 "  setpoints          received %10" PRIu64 "  forwarded %10" PRIu64 "  rejected %10" PRIu64,
+                 bridge->counters().setpoints.received, sp_seq, c.rejected);
+    for (std::size_t i = 1; i < ft::kSetpointRejectionCount; ++i) {
+      if (c.by_reason[i] != 0)
+        std::fprintf(stderr, "  [%s: %" PRIu64 "]", ft::to_string(static_cast<ft::SetpointRejection>(i)),
+                     c.by_reason[i]);
+    }
+    std::fprintf(stderr, "  publish failures %" PRIu64 "\n", sp_publish_failures);
+  }
   return 0;
 }
 

@@ -10,7 +10,10 @@
 //     loss is counted from the sequence numbers and reported as its LoopStats.dropped_samples
 //   publishes (DDS): rt/focrt/<robot>/{motor_states, motor_commands, joint_commands, supervisor_status,
 //     faults, loop_stats}, rt/joint_states — each at its deployment rate
-//   reads (DDS): nothing, unless telemetry.setpoints_enabled (which this build refuses: see run_telemetry)
+//   reads (DDS): rt/focrt/<robot>/setpoints only when telemetry.setpoints_enabled; then each accepted sample
+//     (telemetry::SetpointTranslator: known joints, finite numbers; rejections counted and logged, never
+//     forwarded) is published on the iceoryx topic JointSetpoints, which only focrt-supervisor reads (it
+//     clamps and republishes JointSetpoints.vetted for focrt-impedance). Disabled: no reader, no publisher.
 // It must never run at or above an RT process's priority, and never block on the network.
 #pragma once
 

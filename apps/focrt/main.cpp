@@ -430,6 +430,17 @@ int cmd_status(std::vector<std::string> args) {
           robot::fault_reason_name(s.supervisor.fault_reason), s.supervisor.faulted_motor_id,
           s.supervisor.fault_code, static_cast<double>(s.supervisor.last_heartbeat_age_ns) * 1e-6,
           static_cast<unsigned long long>(s.supervisor.commands_limited));
+      const auto& sv = s.supervisor;
+      if (sv.setpoints_vetted != 0 || sv.setpoints_rejected != 0) {
+        static const char* const kFields[] = {"none", "position", "velocity", "feed-forward torque"};
+        const auto f = static_cast<unsigned>(sv.last_setpoint_clamp_field);
+        std::printf(
+            "setpoints: %llu vetted, %llu clamped, %llu rejected; last clamp motor %u %s %+.4f -> %+.4f\n",
+            static_cast<unsigned long long>(sv.setpoints_vetted),
+            static_cast<unsigned long long>(sv.setpoints_clamped),
+            static_cast<unsigned long long>(sv.setpoints_rejected), sv.last_setpoint_clamp_motor_id,
+            f < 4 ? kFields[f] : "?", sv.last_setpoint_clamp_requested, sv.last_setpoint_clamp_applied);
+      }
     } else {
       std::printf("supervisor: no status\n");
     }

@@ -29,6 +29,7 @@ add_library(focrt_telemetry STATIC
   src/plot.cpp
   src/bridge.cpp
   src/deployment.cpp
+  src/setpoints.cpp
 )
 add_library(focrt::telemetry ALIAS focrt_telemetry)
 target_include_directories(focrt_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -97,6 +97,22 @@ rt::Result<ImpedanceController> ImpedanceController::create(const config::Deploy
                         "' is not a motors[].joint");
     }
   }
+  c.setpoints_enabled_ = d.telemetry.setpoints_enabled;
+  c.setpoint_timeout_ns_ = static_cast<std::int64_t>(d.telemetry.setpoint_timeout_s * 1e9);
+  if (c.setpoints_enabled_ && c.type_ == config::ControllerType::kCartesian) {
+    // Setpoint-mode gains: the Cartesian impedance mapped to the joints at the trajectory centre's posture,
+    // once, so they do not depend on where a setpoint puts the leg (JᵀKJ is singular with the leg straight).
+    const Vec2 centre(c.cart_.trajectory.center_m[0], c.cart_.trajectory.center_m[1]);
+    const auto q0 = leg_inverse_kinematics(c.leg_, centre, true);
+    if (!q0) {
+      return R::failure(d.source_file +
+                        ": controller.cartesian.trajectory.center_m is out of the leg's reach: setpoint mode "
+                        "takes its joint stiffness there");
+    }
+    const Mat2 j0 = leg_jacobian(c.leg_, *q0);
+    c.setpoint_kq_ = j0.transpose() * c.stiffness_ * j0;
+    c.setpoint_dq_ = j0.transpose() * c.damping_ * j0;
+  }
   c.count_ = d.motors.size();
   for (std::size_t i = 0; i < d.motors.size(); ++i) {
     const config::MotorConfig& m = d.motors[i];
@@ -193,6 +209,11 @@ void ImpedanceController::update(const interfaces::MotorStates& states,
   }
   const double t_s = static_cast<double>(states.sample_time_ns) * 1e-9;
 
+  if (setpoint_mode_) {
+    update_setpoint_mode(pos, vel, q, qd, states.sample_time_ns, out);
+    return;
+  }
+
   if (type_ == config::ControllerType::kJoint) {
     for (std::size_t i = 0; i < count_; ++i) {
       const JointReference r = joint_reference(joints_[i].target, t_s);
@@ -255,6 +276,81 @@ void ImpedanceController::update(const interfaces::MotorStates& states,
   const Mat2 dq = jr.transpose() * damping_ * jr;
   for (std::size_t i = 0; i < 2; ++i)
     emit(i, qr(i), qd_ref(i), kq(i, i), dq(i, i), g(i), pos[i], vel[i], out.joints[i]);
+}
+
+void ImpedanceController::on_setpoints(const interfaces::JointSetpoints& sp) noexcept {
+  if (!setpoints_enabled_ || sp.version != interfaces::JointSetpoints::kVersion) return;
+  const std::size_t n = std::min<std::size_t>(sp.joint_count, interfaces::kMaxMotors);
+  bool applied = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const interfaces::JointSetpoint& e = sp.joints[k];
+    if (!std::isfinite(e.position_rad) || !std::isfinite(e.velocity_rad_s) ||
+        !std::isfinite(e.feedforward_torque_Nm)) {
+      continue;
+    }
+    for (std::size_t i = 0; i < count_; ++i) {
+      Joint& j = joints_[i];
+      if (j.motor_id != e.motor_id) continue;
+      j.setpoint.position_rad = e.position_rad;
+      j.setpoint.velocity_rad_s = e.velocity_rad_s;
+      j.setpoint.feedforward_torque_Nm = e.feedforward_torque_Nm;
+      j.setpoint_receive_ns = sp.receive_time_ns;
+      j.has_setpoint = true;
+      applied = true;
+    }
+  }
+  if (!applied) return;
+  ++setpoints_applied_;
+  setpoint_mode_ = true;
+}
+
+void ImpedanceController::update_setpoint_mode(const std::array<double, interfaces::kMaxMotors>& pos,
+                                               const std::array<double, interfaces::kMaxMotors>& vel,
+                                               const Vec2& q, const Vec2& qd, std::int64_t sample_time_ns,
+                                               interfaces::JointCommands& out) noexcept {
+  if (!setpoint_hold_initialised_) {
+    // Joints no setpoint has named yet hold the position they are at when setpoint mode begins.
+    setpoint_hold_initialised_ = true;
+    for (std::size_t i = 0; i < count_; ++i) {
+      Joint& j = joints_[i];
+      if (j.has_setpoint) continue;
+      j.setpoint = JointReference{pos[i], 0.0, 0.0};
+    }
+  }
+  // The reference each joint uses this cycle: a setpoint older than the timeout is held (position only).
+  std::array<JointReference, interfaces::kMaxMotors> ref{};
+  for (std::size_t i = 0; i < count_; ++i) {
+    Joint& j = joints_[i];
+    ref[i] = j.setpoint;
+    if (j.has_setpoint && sample_time_ns - j.setpoint_receive_ns > setpoint_timeout_ns_) {
+      ref[i].velocity_rad_s = 0.0;
+      ref[i].feedforward_torque_Nm = 0.0;
+      ++setpoint_timeouts_;
+    }
+  }
+  if (type_ == config::ControllerType::kJoint) {
+    for (std::size_t i = 0; i < count_; ++i) {
+      emit(i, ref[i].position_rad, ref[i].velocity_rad_s, kp_Nm_rad_, kd_Nms_rad_,
+           ref[i].feedforward_torque_Nm, pos[i], vel[i], out.joints[i]);
+    }
+    return;
+  }
+  // Cartesian leg held in joint space: Kq, Dq fixed at the trajectory centre, gravity compensated.
+  const Vec2 g = cart_.gravity_compensation ? leg_gravity_torque(leg_, q) : Vec2::Zero();
+  last_foot_ = leg_foot_position(leg_, q);
+  const Vec2 q_ref(ref[0].position_rad, ref[1].position_rad);
+  const Vec2 qd_ref(ref[0].velocity_rad_s, ref[1].velocity_rad_s);
+  const Vec2 tau_ff(ref[0].feedforward_torque_Nm, ref[1].feedforward_torque_Nm);
+  last_foot_ref_ = leg_foot_position(leg_, q_ref);
+  if (output_ == config::CommandOutput::kTorque) {
+    const Vec2 tau = setpoint_kq_ * (q_ref - q) + setpoint_dq_ * (qd_ref - qd) + g + tau_ff;
+    for (std::size_t i = 0; i < 2; ++i) emit(i, 0.0, 0.0, 0.0, 0.0, tau(i), pos[i], vel[i], out.joints[i]);
+    return;
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    emit(i, q_ref(i), qd_ref(i), setpoint_kq_(i, i), setpoint_dq_(i, i), g(i) + tau_ff(i), pos[i], vel[i],
+         out.joints[i]);
+  }
 }
 
 }  // namespace focrt::robot

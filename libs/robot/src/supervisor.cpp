@@ -427,6 +427,73 @@ bool Supervisor::on_joint_commands(const interfaces::JointCommands& cmds, std::i
   return true;
 }
 
+bool Supervisor::on_setpoints(const interfaces::JointSetpoints& in,
+                              interfaces::JointSetpoints& out) noexcept {
+  using interfaces::SetpointField;
+  if (in.version != interfaces::JointSetpoints::kVersion || in.joint_count == 0 ||
+      in.joint_count > interfaces::kMaxMotors) {
+    ++setpoints_rejected_;
+    return false;
+  }
+  // Whole-sample checks first: a setpoint is applied entirely or not at all.
+  std::array<bool, interfaces::kMaxMotors> used{};
+  std::array<std::size_t, interfaces::kMaxMotors> index{};
+  for (std::size_t k = 0; k < in.joint_count; ++k) {
+    const interfaces::JointSetpoint& j = in.joints[k];
+    std::size_t found = count_;
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (motors_[i].limits.id == j.motor_id) found = i;
+    }
+    if (found == count_ || used[found] || !finite(j.position_rad) || !finite(j.velocity_rad_s) ||
+        !finite(j.feedforward_torque_Nm)) {
+      ++setpoints_rejected_;
+      return false;
+    }
+    used[found] = true;
+    index[k] = found;
+  }
+  out = interfaces::JointSetpoints{};
+  out.joint_count = in.joint_count;
+  out.source_seq = in.seq;
+  out.source_publish_time_ns = in.source_publish_time_ns;
+  out.receive_time_ns = in.receive_time_ns;
+  bool any = false;
+  auto report = [&](std::uint8_t id, SetpointField field, double requested, double applied) {
+    any = true;
+    last_clamp_motor_ = id;
+    last_clamp_field_ = field;
+    last_clamp_requested_ = requested;
+    last_clamp_applied_ = applied;
+  };
+  for (std::size_t k = 0; k < in.joint_count; ++k) {
+    const interfaces::JointSetpoint& j = in.joints[k];
+    Motor& m = motors_[index[k]];
+    const MotorLimits& l = m.limits;
+    interfaces::JointSetpoint& o = out.joints[k];
+    o.motor_id = j.motor_id;
+    o.position_rad = std::clamp(j.position_rad, l.position_min_rad, l.position_max_rad);
+    o.velocity_rad_s = std::clamp(j.velocity_rad_s, -l.velocity_limit_rad_s, l.velocity_limit_rad_s);
+    const double tau_lim = torque_limit_now_Nm(index[k]);
+    o.feedforward_torque_Nm = std::clamp(j.feedforward_torque_Nm, -tau_lim, tau_lim);
+    if (o.position_rad != j.position_rad) {
+      o.clamped |= interfaces::kSetpointClampedPosition;
+      report(l.id, SetpointField::kPosition, j.position_rad, o.position_rad);
+    }
+    if (o.velocity_rad_s != j.velocity_rad_s) {
+      o.clamped |= interfaces::kSetpointClampedVelocity;
+      report(l.id, SetpointField::kVelocity, j.velocity_rad_s, o.velocity_rad_s);
+    }
+    if (o.feedforward_torque_Nm != j.feedforward_torque_Nm) {
+      o.clamped |= interfaces::kSetpointClampedTorque;
+      report(l.id, SetpointField::kFeedforwardTorque, j.feedforward_torque_Nm, o.feedforward_torque_Nm);
+    }
+    m.setpoint_clamped = o.clamped != 0;
+  }
+  ++setpoints_vetted_;
+  if (any) ++setpoints_clamped_;
+  return true;
+}
+
 bool Supervisor::on_states_timeout(std::int64_t now_ns, interfaces::MotorCommands& out) noexcept {
   if (state_ == SupervisorState::kRunning || state_ == SupervisorState::kArmed) {
     for (std::size_t i = 0; i < count_; ++i) motors_[i].flags |= interfaces::kFlagStale;
@@ -475,12 +542,20 @@ void Supervisor::fill_status(interfaces::SupervisorStatus& s, std::int64_t now_n
   s.fault_time_ns = fault_time_ns_;
   s.last_heartbeat_age_ns = have_controller_ ? now_ns - controller_rx_ns_ : -1;
   s.commands_limited = commands_limited_;
+  s.setpoints_vetted = setpoints_vetted_;
+  s.setpoints_clamped = setpoints_clamped_;
+  s.setpoints_rejected = setpoints_rejected_;
+  s.last_setpoint_clamp_motor_id = last_clamp_motor_;
+  s.last_setpoint_clamp_field = last_clamp_field_;
+  s.last_setpoint_clamp_requested = last_clamp_requested_;
+  s.last_setpoint_clamp_applied = last_clamp_applied_;
   for (std::size_t i = 0; i < interfaces::kMaxMotors; ++i) {
     s.motors[i] = interfaces::SupervisorMotorStatus{};
     if (i >= count_) continue;
     s.motors[i].id = motors_[i].limits.id;
     s.motors[i].fault = motors_[i].last_fault;
-    s.motors[i].flags = motors_[i].flags;
+    s.motors[i].flags = static_cast<std::uint16_t>(
+        motors_[i].flags | (motors_[i].setpoint_clamped ? interfaces::kFlagSetpointClamped : 0u));
     s.motors[i].estimated_winding_temp_C = motors_[i].thermal.temperature_C();
   }
 }

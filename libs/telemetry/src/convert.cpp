@@ -193,6 +193,13 @@ const focrt_msg_SupervisorStatus& SupervisorStatusConverter::convert(
   out_.fault_time_ns = in.fault_time_ns;
   out_.last_heartbeat_age_ns = in.last_heartbeat_age_ns;
   out_.commands_limited = in.commands_limited;
+  out_.setpoints_vetted = in.setpoints_vetted;
+  out_.setpoints_clamped = in.setpoints_clamped;
+  out_.setpoints_rejected = in.setpoints_rejected;
+  out_.last_setpoint_clamp_motor_id = in.last_setpoint_clamp_motor_id;
+  out_.last_setpoint_clamp_field = static_cast<std::uint8_t>(in.last_setpoint_clamp_field);
+  out_.last_setpoint_clamp_requested = in.last_setpoint_clamp_requested;
+  out_.last_setpoint_clamp_applied = in.last_setpoint_clamp_applied;
   const std::uint32_t n = clamp_count(in.motor_count, buf_.size());
   for (std::uint32_t i = 0; i < n; ++i) {
     buf_[i].id = in.motors[i].id;

@@ -85,6 +85,16 @@ void print(std::FILE* o, const focrt_msg_SupervisorStatus& s, std::int64_t) {
                s.seq, supervisor_state_name(s.state), s.safe_action ? "damp" : "stop",
                fault_reason_name(s.fault_reason), s.faulted_motor_id, s.fault_code,
                static_cast<double>(s.last_heartbeat_age_ns) * 1e-3, s.commands_limited);
+  if (s.setpoints_vetted != 0 || s.setpoints_rejected != 0) {
+    static const char* const kFields[] = {"none", "position", "velocity", "feed-forward torque"};
+    std::fprintf(o,
+                 "  setpoints vetted %" PRIu64 "  clamped %" PRIu64 "  rejected %" PRIu64
+                 "  last clamp: motor %u %s %+.4f -> %+.4f\n",
+                 s.setpoints_vetted, s.setpoints_clamped, s.setpoints_rejected,
+                 s.last_setpoint_clamp_motor_id,
+                 s.last_setpoint_clamp_field < 4 ? kFields[s.last_setpoint_clamp_field] : "?",
+                 s.last_setpoint_clamp_requested, s.last_setpoint_clamp_applied);
+  }
   for (std::uint32_t i = 0; i < s.motors._length; ++i) {
     const auto& m = s.motors._buffer[i];
     std::fprintf(o, "  %3u fault %3u flags 0x%04x  winding (model) %5.1f C\n", m.id, m.fault, m.flags,

@@ -25,7 +25,9 @@ constexpr const char* kColumnsJC =
 constexpr const char* kColumnsSS =
     "recv_ns seq publish_time_ns dds_publish_time_ns state safe_action fault_reason faulted_motor_id "
     "fault_code "
-    "fault_time_ns last_heartbeat_age_ns commands_limited";
+    "fault_time_ns last_heartbeat_age_ns commands_limited setpoints_vetted setpoints_clamped "
+    "setpoints_rejected last_setpoint_clamp_motor_id last_setpoint_clamp_field "
+    "last_setpoint_clamp_requested last_setpoint_clamp_applied";
 constexpr const char* kColumnsFE =
     "recv_ns seq time_ns dds_publish_time_ns source motor_id fault_code fault_reason supervisor_state "
     "description";
@@ -239,7 +241,9 @@ bool RecordWriter::write(const focrt_msg_SupervisorStatus& s, std::int64_t recv_
   Line l("SS");
   l.i(recv_ns).u(s.seq).i(s.publish_time_ns).i(s.dds_publish_time_ns).u(s.state).u(s.safe_action);
   l.u(s.fault_reason).u(s.faulted_motor_id).u(s.fault_code).i(s.fault_time_ns).i(s.last_heartbeat_age_ns);
-  l.u(s.commands_limited);
+  l.u(s.commands_limited).u(s.setpoints_vetted).u(s.setpoints_clamped).u(s.setpoints_rejected);
+  l.u(s.last_setpoint_clamp_motor_id).u(s.last_setpoint_clamp_field);
+  l.d(s.last_setpoint_clamp_requested).d(s.last_setpoint_clamp_applied);
   return line(l.str());
 }
 
@@ -385,6 +389,13 @@ std::optional<Recording> read_recording(const std::string& path, std::string* er
       r.fault_time_ns = f.i();
       r.last_heartbeat_age_ns = f.i();
       r.commands_limited = f.u();
+      r.setpoints_vetted = f.u();
+      r.setpoints_clamped = f.u();
+      r.setpoints_rejected = f.u();
+      r.last_setpoint_clamp_motor_id = f.u32();
+      r.last_setpoint_clamp_field = f.u32();
+      r.last_setpoint_clamp_requested = f.d();
+      r.last_setpoint_clamp_applied = f.d();
       if (!f.ok()) return fail("malformed SS line");
       rec.supervisor_status.push_back(r);
     } else if (tag == "FE") {

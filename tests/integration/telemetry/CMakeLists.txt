@@ -40,3 +40,16 @@ if(TARGET focrt-record)
   target_compile_definitions(test_telemetry_record_plot PRIVATE FOCRT_RECORD_BINARY="$<TARGET_FILE:focrt-record>")
   add_dependencies(test_telemetry_record_plot focrt-record)
 endif()
+
+# Setpoints end to end: focrt launch of sim_leg.yaml (telemetry on, input disabled / enabled) on a private
+# RouDi, a DDS setpoint writer in the test, joints and SupervisorStatus read back from shared memory.
+if(TARGET focrt-telemetry AND TARGET focrt-motor-sim AND TARGET focrt-can-transport)
+  focrt_add_gtest(NAME test_telemetry_setpoints LABEL integration RUN_SERIAL TIMEOUT 120
+    SOURCES test_telemetry_setpoints.cpp
+    LIBS focrt::telemetry focrt::robot focrt::ipc)
+  target_include_directories(test_telemetry_setpoints PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/stack)
+  target_compile_definitions(test_telemetry_setpoints PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    FOCRT_CLI="$<TARGET_FILE:focrt>" FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
+  add_dependencies(test_telemetry_setpoints focrt focrt-supervisor focrt-impedance focrt-motor-sim
+    focrt-can-transport focrt-telemetry)
+endif()

@@ -58,6 +58,8 @@ TEST(RoudiConfig, EveryMessageTypeHasAMempoolWithRoomForTelemetryQueues) {
   expect_fits(pools, required_chunk_size<interfaces::JointCommands>(), 520, "JointCommands");
   expect_fits(pools, required_chunk_size<interfaces::ControllerHeartbeat>(), 520, "ControllerHeartbeat");
   expect_fits(pools, required_chunk_size<interfaces::SupervisorStatus>(), 260, "SupervisorStatus");
+  // Two setpoint topics (raw and vetted), each one publisher + queue-1 readers + a tool's queue.
+  expect_fits(pools, required_chunk_size<interfaces::JointSetpoints>(), 64, "JointSetpoints");
   expect_fits(pools, required_chunk_size<interfaces::LoopStats>(), 5 * 20, "LoopStats (5 processes)");
 }
 

@@ -14,3 +14,6 @@ focrt_add_gtest(NAME test_telemetry_deployment LABEL unit
   SOURCES test_deployment.cpp
   LIBS focrt::telemetry)
 target_compile_definitions(test_telemetry_deployment PRIVATE FOCRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+focrt_add_gtest(NAME test_telemetry_setpoint_input LABEL unit
+  SOURCES test_setpoints.cpp
+  LIBS focrt::telemetry focrt::alloc_guard)

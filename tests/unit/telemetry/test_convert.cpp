@@ -205,6 +205,31 @@ TEST(MotorCommandsConverter, CopiesCommandsAndSourceTimes) {
   EXPECT_EQ(out.motors._buffer[1].watchdog_timeout_s, 0.1);
 }
 
+TEST(SupervisorStatusConverter, CarriesTheSetpointClampReport) {
+  fi::SupervisorStatus in;
+  in.motor_count = 2;
+  in.setpoints_vetted = 30;
+  in.setpoints_clamped = 4;
+  in.setpoints_rejected = 1;
+  in.last_setpoint_clamp_motor_id = 2;
+  in.last_setpoint_clamp_field = fi::SetpointField::kPosition;
+  in.last_setpoint_clamp_requested = 3.5;
+  in.last_setpoint_clamp_applied = 2.8;
+  in.motors[1].id = 2;
+  in.motors[1].flags = fi::kFlagSetpointClamped;
+  ft::SupervisorStatusConverter c;
+  const focrt_msg_SupervisorStatus& out = c.convert(in, 0);
+  EXPECT_EQ(out.setpoints_vetted, 30u);
+  EXPECT_EQ(out.setpoints_clamped, 4u);
+  EXPECT_EQ(out.setpoints_rejected, 1u);
+  EXPECT_EQ(out.last_setpoint_clamp_motor_id, 2);
+  EXPECT_EQ(out.last_setpoint_clamp_field, 1);
+  EXPECT_EQ(out.last_setpoint_clamp_requested, 3.5);
+  EXPECT_EQ(out.last_setpoint_clamp_applied, 2.8);
+  ASSERT_EQ(out.motors._length, 2u);
+  EXPECT_EQ(out.motors._buffer[1].flags, 1u << 8);
+}
+
 TEST(LoopStatsConverter, ProcessNameWithoutTerminatorIsBoundedAndTerminated) {
   fi::LoopStats in;
   std::memset(in.process.data(), 'x', in.process.size());  // no NUL inside the shm array

@@ -117,6 +117,13 @@ TEST(RecordFile, EveryOtherTopicRoundTrips) {
   ss.fault_code = 33;
   ss.last_heartbeat_age_ns = 900;
   ss.commands_limited = 5;
+  ss.setpoints_vetted = 40;
+  ss.setpoints_clamped = 7;
+  ss.setpoints_rejected = 2;
+  ss.last_setpoint_clamp_motor_id = 9;
+  ss.last_setpoint_clamp_field = 1;
+  ss.last_setpoint_clamp_requested = 3.25;
+  ss.last_setpoint_clamp_applied = 2.8;
   focrt_msg_FaultEvent fe{};
   fe.seq = 2;
   fe.source = 1;
@@ -159,6 +166,13 @@ TEST(RecordFile, EveryOtherTopicRoundTrips) {
   EXPECT_EQ(rec->supervisor_status[0].fault_code, 33u);
   EXPECT_EQ(rec->supervisor_status[0].last_heartbeat_age_ns, 900);
   EXPECT_EQ(rec->supervisor_status[0].commands_limited, 5u);
+  EXPECT_EQ(rec->supervisor_status[0].setpoints_vetted, 40u);
+  EXPECT_EQ(rec->supervisor_status[0].setpoints_clamped, 7u);
+  EXPECT_EQ(rec->supervisor_status[0].setpoints_rejected, 2u);
+  EXPECT_EQ(rec->supervisor_status[0].last_setpoint_clamp_motor_id, 9u);
+  EXPECT_EQ(rec->supervisor_status[0].last_setpoint_clamp_field, 1u);
+  EXPECT_EQ(rec->supervisor_status[0].last_setpoint_clamp_requested, 3.25);
+  EXPECT_EQ(rec->supervisor_status[0].last_setpoint_clamp_applied, 2.8);
   ASSERT_EQ(rec->faults.size(), 1u);
   EXPECT_EQ(rec->faults[0].description, "driver; fault next line");
   EXPECT_EQ(rec->faults[0].motor_id, 9u);
@@ -181,7 +195,7 @@ TEST(RecordFile, FileWithoutMagicLineIsRejected) {
 
 TEST(RecordFile, TruncatedLineIsRejectedWithItsLineNumber) {
   TempFile f("trunc");
-  std::ofstream(f.path) << "# focrt-record 1\n# robot r\nSS,1,2,3\n";
+  std::ofstream(f.path) << "# focrt-record 2\n# robot r\nSS,1,2,3\n";
   std::string error;
   EXPECT_FALSE(ft::read_recording(f.path, &error).has_value());
   EXPECT_NE(error.find(":3:"), std::string::npos) << error;
@@ -189,7 +203,7 @@ TEST(RecordFile, TruncatedLineIsRejectedWithItsLineNumber) {
 
 TEST(RecordFile, NonNumericFieldIsRejected) {
   TempFile f("nan");
-  std::ofstream(f.path) << "# focrt-record 1\nSS,1,x,3,4,5,6,7,8,9,10,11,12\n";
+  std::ofstream(f.path) << "# focrt-record 2\nSS,1,x,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18.5,19.5\n";
   std::string error;
   EXPECT_FALSE(ft::read_recording(f.path, &error).has_value());
   EXPECT_NE(error.find(":2:"), std::string::npos) << error;
@@ -197,7 +211,7 @@ TEST(RecordFile, NonNumericFieldIsRejected) {
 
 TEST(RecordFile, UnknownTagIsRejected) {
   TempFile f("tag");
-  std::ofstream(f.path) << "# focrt-record 1\nZZ,1\n";
+  std::ofstream(f.path) << "# focrt-record 2\nZZ,1\n";
   std::string error;
   EXPECT_FALSE(ft::read_recording(f.path, &error).has_value());
   EXPECT_NE(error.find("ZZ"), std::string::npos) << error;
@@ -205,8 +219,16 @@ TEST(RecordFile, UnknownTagIsRejected) {
 
 TEST(RecordFile, NewerFormatVersionIsRejected) {
   TempFile f("ver");
-  std::ofstream(f.path) << "# focrt-record 2\n";
+  std::ofstream(f.path) << "# focrt-record 3\n";
   std::string error;
   EXPECT_FALSE(ft::read_recording(f.path, &error).has_value());
-  EXPECT_NE(error.find("version 2"), std::string::npos) << error;
+  EXPECT_NE(error.find("version 3"), std::string::npos) << error;
+}
+
+TEST(RecordFile, VersionOneFileWithoutTheSetpointColumnsIsRejected) {
+  TempFile f("v1");
+  std::ofstream(f.path) << "# focrt-record 1\nSS,1,2,3,4,5,6,7,8,9,10,11,12\n";
+  std::string error;
+  EXPECT_FALSE(ft::read_recording(f.path, &error).has_value());
+  EXPECT_NE(error.find("version 1"), std::string::npos) << error;
 }

@@ -177,6 +177,15 @@ inline constexpr std::uint16_t kFlagVelocityLimit = 1u << 4;
 inline constexpr std::uint16_t kFlagPositionLimit = 1u << 5;
 inline constexpr std::uint16_t kFlagThermalLimit = 1u << 6;
 inline constexpr std::uint16_t kFlagConfigured = 1u << 7;
+inline constexpr std::uint16_t kFlagSetpointClamped = 1u << 8;  // this motor's latest setpoint was clamped
+
+// A value of a JointSetpoint the supervisor clamped (SupervisorStatus::last_setpoint_clamp_field).
+enum class SetpointField : std::uint8_t {
+  kNone = 0,
+  kPosition = 1,           // outside [position_min_rad, position_max_rad]
+  kVelocity = 2,           // |velocity| above velocity_limit_rad_s
+  kFeedforwardTorque = 3,  // |torque| above the supervisor's torque limit now
+};
 
 struct SupervisorMotorStatus {
   std::uint8_t id = 0;
@@ -187,7 +196,7 @@ struct SupervisorMotorStatus {
 };
 
 struct SupervisorStatus {
-  static constexpr std::uint32_t kVersion = 1;
+  static constexpr std::uint32_t kVersion = 2;
   std::uint32_t version = kVersion;
   std::uint32_t motor_count = 0;
   std::uint64_t seq = 0;
@@ -201,7 +210,57 @@ struct SupervisorStatus {
   std::int64_t fault_time_ns = 0;
   std::int64_t last_heartbeat_age_ns = 0;
   std::uint64_t commands_limited = 0;  // commands clamped since start
+  // Setpoints (JointSetpoints, only when the deployment enables them): vetted by the supervisor before the
+  // controller may use them. Counted since start.
+  std::uint64_t setpoints_vetted = 0;    // samples vetted and forwarded (clamped or not)
+  std::uint64_t setpoints_clamped = 0;   // of those, samples with at least one value clamped
+  std::uint64_t setpoints_rejected = 0;  // samples not forwarded (unknown motor, non-finite value, bad count)
+  std::uint8_t last_setpoint_clamp_motor_id = 0;  // 0 = no setpoint clamped yet
+  SetpointField last_setpoint_clamp_field = SetpointField::kNone;
+  std::uint8_t reserved2[6] = {};
+  // The last clamp: the value asked for and the limit applied, in the field's unit (rad, rad/s or N·m).
+  double last_setpoint_clamp_requested = 0.0;
+  double last_setpoint_clamp_applied = 0.0;
   std::array<SupervisorMotorStatus, kMaxMotors> motors{};
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// JointSetpoints: a joint-space reference from outside the robot (DDS rt/focrt/<robot>/setpoints), only
+// when the deployment sets telemetry.setpoints_enabled. Two topics carry it:
+//   "JointSetpoints"        published by focrt-telemetry: every accepted DDS sample, joint names resolved to
+//                           motor ids, numbers checked finite, but NOT limited; only the supervisor reads it;
+//   "JointSetpoints.vetted" published by focrt-supervisor: the same sample with every value clamped into the
+//                           deployment's limits (position range, velocity limit, torque limit now); the only
+//                           setpoint topic focrt-impedance reads.
+// Per joint: the impedance law's reference θref (position_rad), ωref (velocity_rad_s), τff
+// (feedforward_torque_Nm), joint units like every other message. A sample names the joints it sets.
+inline constexpr const char* kVettedSetpointsSuffix = "vetted";
+
+// Bits of JointSetpoint::clamped (vetted samples only).
+inline constexpr std::uint8_t kSetpointClampedPosition = 1u << 0;
+inline constexpr std::uint8_t kSetpointClampedVelocity = 1u << 1;
+inline constexpr std::uint8_t kSetpointClampedTorque = 1u << 2;
+
+struct JointSetpoint {
+  std::uint8_t motor_id = 0;
+  std::uint8_t clamped = 0;  // kSetpointClamped* bits the supervisor applied (0 on the raw topic)
+  std::uint8_t reserved[6] = {};
+  double position_rad = 0.0;
+  double velocity_rad_s = 0.0;
+  double feedforward_torque_Nm = 0.0;
+};
+
+struct JointSetpoints {
+  static constexpr std::uint32_t kVersion = 1;
+  std::uint32_t version = kVersion;
+  std::uint32_t joint_count = 0;            // valid entries in joints[0 .. joint_count)
+  std::uint64_t seq = 0;                    // +1 per sample on this topic
+  std::uint64_t source_seq = 0;             // raw: the DDS Setpoints.seq; vetted: the raw JointSetpoints.seq
+  std::int64_t source_publish_time_ns = 0;  // the DDS sample's publish_time_ns (the sender's clock)
+  std::int64_t receive_time_ns =
+      0;  // when focrt-telemetry took it from DDS: the setpoint's age counts from here
+  std::int64_t publish_time_ns = 0;  // just before publish (on each topic)
+  std::array<JointSetpoint, kMaxMotors> joints{};
 };
 
 // ---------------------------------------------------------------------------------------------------------
@@ -252,7 +311,9 @@ static_assert(kIsShmMessage<MotorCommands> && sizeof(MotorCommand) == 80 &&
               sizeof(MotorCommands) == 40 + 16 * 80);
 static_assert(kIsShmMessage<ControllerHeartbeat> && sizeof(ControllerHeartbeat) == 32);
 static_assert(kIsShmMessage<SupervisorStatus> && sizeof(SupervisorMotorStatus) == 16 &&
-              sizeof(SupervisorStatus) == 56 + 16 * 16);
+              sizeof(SupervisorStatus) == 104 + 16 * 16);
+static_assert(kIsShmMessage<JointSetpoints> && sizeof(JointSetpoint) == 32 &&
+              sizeof(JointSetpoints) == 48 + 16 * 32);
 static_assert(kIsShmMessage<LoopStats> && sizeof(LatencySummary) == 48 &&
               sizeof(LoopStats) == 112 + 2 * 48 + 461 * 8);
 
@@ -278,6 +339,10 @@ struct TopicName<ControllerHeartbeat> {
 template <>
 struct TopicName<SupervisorStatus> {
   static constexpr const char* kValue = "SupervisorStatus";
+};
+template <>
+struct TopicName<JointSetpoints> {
+  static constexpr const char* kValue = "JointSetpoints";
 };
 template <>
 struct TopicName<LoopStats> {

@@ -366,6 +366,7 @@ struct TelemetryConfig {
   std::string cyclonedds_config = "config/cyclonedds.xml";
   TopicRates rates;
   bool setpoints_enabled = false;
+  double setpoint_timeout_s = 0.2;
 
   template <class A>
   void serialize(A* a) {
@@ -376,6 +377,11 @@ struct TelemetryConfig {
     a->visit("rates", &rates, Schema{.description = "per-topic DDS rates"});
     a->visit("setpoints_enabled", &setpoints_enabled,
              Schema{.description = "accept set-points from DDS rt/focrt/setpoints (off: ignored)"});
+    a->visit("setpoint_timeout_s", &setpoint_timeout_s,
+             Schema{.description = "older set-point: held (its position, zero velocity and feed-forward)",
+                    .unit = "s",
+                    .min = 0.001,
+                    .max = 60});
   }
 };
 

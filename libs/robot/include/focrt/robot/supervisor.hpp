@@ -11,6 +11,14 @@
 // kp_scale 0, kd_scale = damping_kd_scale). Faults latch until restart. Nothing reaches a motor that this
 // class has not checked; every output is finite.
 //
+// Setpoints (only when the deployment enables them): the raw JointSetpoints focrt-telemetry forwards from
+// DDS are vetted here before the controller may use them — position clamped into [min, max], velocity to
+// ±velocity_limit_rad_s, feed-forward torque to the torque limit now — and republished as
+// JointSetpoints.vetted, the only setpoint topic the controller reads. Every clamp is reported (counters,
+// the last clamped motor, field, requested and applied value, a per-motor flag in SupervisorStatus); a
+// sample naming an unknown or repeated motor, or carrying a non-finite value, is rejected whole. The
+// controller's resulting JointCommands are then vetted like any others.
+//
 // create() and the ConfigPusher are not RT (strings); on_* and fill_status are RT: no allocation, no
 // syscalls, fixed arrays.
 #pragma once
@@ -115,6 +123,10 @@ class Supervisor {
   void on_heartbeat(const interfaces::ControllerHeartbeat& hb, std::int64_t now_ns) noexcept;
   // RT: no MotorStates within the loop's deadline (transport gone): every motor counts as stale.
   bool on_states_timeout(std::int64_t now_ns, interfaces::MotorCommands& out) noexcept;
+  // RT: a raw setpoint sample (focrt-telemetry's JointSetpoints). Returns true when `out` holds the vetted
+  // copy to publish on JointSetpoints.vetted (seq and publish_time_ns left to the caller); false when the
+  // sample is rejected (counted in setpoints_rejected).
+  bool on_setpoints(const interfaces::JointSetpoints& in, interfaces::JointSetpoints& out) noexcept;
   // RT: SIGTERM: stop every motor, latch safe with reason shutdown.
   void shutdown(std::int64_t now_ns, interfaces::MotorCommands& out) noexcept;
 
@@ -144,6 +156,7 @@ class Supervisor {
     std::uint16_t flags = 0;
     double position_rad = 0.0;  // last measured, motor side
     bool seen = false;
+    bool setpoint_clamped = false;  // the newest vetted setpoint for this motor was clamped
   };
 
   void fault(interfaces::FaultReason reason, std::uint8_t motor, std::uint8_t code,
@@ -184,6 +197,13 @@ class Supervisor {
   std::uint64_t last_commands_seq_ = 0;
   bool have_commands_ = false;
   std::uint64_t commands_limited_ = 0;
+  std::uint64_t setpoints_vetted_ = 0;
+  std::uint64_t setpoints_clamped_ = 0;
+  std::uint64_t setpoints_rejected_ = 0;
+  std::uint8_t last_clamp_motor_ = 0;
+  interfaces::SetpointField last_clamp_field_ = interfaces::SetpointField::kNone;
+  double last_clamp_requested_ = 0.0;
+  double last_clamp_applied_ = 0.0;
 };
 
 }  // namespace focrt::robot

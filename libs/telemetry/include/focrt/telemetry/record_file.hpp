@@ -1,7 +1,7 @@
 // The focrt telemetry record file (`focrt record FILE`): a line-oriented, comma-separated text file that a
 // person can read with `less`, a spreadsheet can open, and gnuplot/awk can filter by its first column.
 // Layout (specified in full in docs/telemetry.md):
-//   line 1             "# focrt-record 1"
+//   line 1             "# focrt-record 2"   (2: SS lines carry the setpoint counters)
 //   "# key value"      header lines: robot, started_realtime_ns, ...
 //   "#columns TAG c…"  one per record tag, naming its columns in order
 //   "TAG,v1,v2,…"      one data line per motor (MS, MC), per joint (JC) or per sample (SS, FE, LS)
@@ -20,7 +20,7 @@
 
 namespace focrt::telemetry {
 
-inline constexpr int kRecordFormatVersion = 1;
+inline constexpr int kRecordFormatVersion = 2;
 
 struct MotorStateRow {
   std::int64_t recv_ns = 0;
@@ -97,6 +97,13 @@ struct SupervisorStatusRow {
   std::int64_t fault_time_ns = 0;
   std::int64_t last_heartbeat_age_ns = 0;
   std::uint64_t commands_limited = 0;
+  std::uint64_t setpoints_vetted = 0;
+  std::uint64_t setpoints_clamped = 0;
+  std::uint64_t setpoints_rejected = 0;
+  std::uint32_t last_setpoint_clamp_motor_id = 0;
+  std::uint32_t last_setpoint_clamp_field = 0;
+  double last_setpoint_clamp_requested = 0.0;
+  double last_setpoint_clamp_applied = 0.0;
 };
 
 struct FaultEventRow {
