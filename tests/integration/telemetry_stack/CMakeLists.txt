@@ -1,0 +1,18 @@
+# Issue 6 must-shows 1 and 4 on the whole stack: focrt launch of sim_quadruped.yaml with telemetry, DDS
+# subscribers in other processes, the RT processes observed over shared memory. RUN_SERIAL: one RouDi per
+# host, and the tests time 1 kHz loops.
+if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-sim)
+  add_executable(dds_motor_states_reader dds_motor_states_reader.cpp)
+  target_link_libraries(dds_motor_states_reader PRIVATE focrt::telemetry)
+
+  focrt_add_gtest(NAME test_telemetry_stack LABEL integration RUN_SERIAL TIMEOUT 90
+    SOURCES test_telemetry_stack.cpp
+    LIBS focrt::robot focrt::ipc)
+  target_compile_definitions(test_telemetry_stack PRIVATE
+    FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    FOCRT_CLI="$<TARGET_FILE:focrt>"
+    FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps"
+    DDS_READER="$<TARGET_FILE:dds_motor_states_reader>")
+  add_dependencies(test_telemetry_stack dds_motor_states_reader focrt focrt-supervisor focrt-impedance
+                   focrt-motor-sim focrt-can-transport focrt-telemetry)
+endif()
