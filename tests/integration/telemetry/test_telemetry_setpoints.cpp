@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cmath>
 #include <numbers>
+#include <regex>
 #include <thread>
 
 #include "focrt/interfaces/messages.hpp"
@@ -326,7 +327,7 @@ TEST_F(SetpointTest, SetpointsPublishedWhileTheInputIsDisabledChangeNothing) {
   EXPECT_NE(launch_->log("focrt-telemetry").find("setpoint input disabled"), std::string::npos) << logs();
 }
 
-TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpoint) {
+TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpointAndTheRtLoopsAllocateNothing) {
   launch(deployment(true, true));
   auto ms = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0}).value();
   auto vetted =
@@ -367,6 +368,20 @@ TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpoint) {
       << logs();
   EXPECT_GT(st.setpoints_vetted, 50u);
   EXPECT_EQ(st.setpoints_clamped, 0u);
+  // The RT processes' setpoint paths (take, vet, republish, control) ran without allocating: their exit
+  // lines (robot/loop_report.hpp) after a clean stop.
+  const auto stopped = launch_->stop();
+  ASSERT_TRUE(stopped.has_value());
+  for (const char* p : {"focrt-supervisor", "focrt-impedance"}) {
+    const std::string log = launch_->log(p);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(log, m, std::regex(std::string(p) + ": exit: .*loop_allocations=(-?\\d+)")))
+        << p << ":\n"
+        << log;
+    EXPECT_EQ(m[1], "0") << p << ":\n" << log;
+  }
+  EXPECT_NE(launch_->log("focrt-impedance").find("(ended in setpoint mode)"), std::string::npos)
+      << launch_->log("focrt-impedance");
 }
 
 TEST_F(SetpointTest, OutOfRangeSetpointIsClampedToTheLimitAndReportedBySupervisor) {
