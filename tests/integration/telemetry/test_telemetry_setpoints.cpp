@@ -273,11 +273,22 @@ Approach approach(ipc::Subscriber<fi::MotorStates>& ms, double hip, double knee,
   return r;
 }
 
+// Runs a shell command, returns its stdout and stderr.
+std::string run(const std::string& command) {
+  std::string out;
+  if (FILE* p = ::popen((command + " 2>&1").c_str(), "r")) {
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+    ::pclose(p);
+  }
+  return out;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------------
 TEST_F(SetpointTest, SetpointsPublishedWhileTheInputIsDisabledChangeNothing) {
-  launch(deployment(false, false));
+  ASSERT_NO_FATAL_FAILURE(launch(deployment(false, false)));
   auto raw = ipc::Subscriber<fi::JointSetpoints>::create("leg", {16, 0}).value();
   auto vetted =
       ipc::Subscriber<fi::JointSetpoints>::create("leg", {16, 0}, fi::kVettedSetpointsSuffix).value();
@@ -328,7 +339,7 @@ TEST_F(SetpointTest, SetpointsPublishedWhileTheInputIsDisabledChangeNothing) {
 }
 
 TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpointAndTheRtLoopsAllocateNothing) {
-  launch(deployment(true, true));
+  ASSERT_NO_FATAL_FAILURE(launch(deployment(true, true)));
   auto ms = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0}).value();
   auto vetted =
       ipc::Subscriber<fi::JointSetpoints>::create("leg", {16, 0}, fi::kVettedSetpointsSuffix).value();
@@ -385,7 +396,7 @@ TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpointAndTheRtLoopsAllocat
 }
 
 TEST_F(SetpointTest, OutOfRangeSetpointIsClampedToTheLimitAndReportedBySupervisor) {
-  launch(deployment(true, true));
+  ASSERT_NO_FATAL_FAILURE(launch(deployment(true, true)));
   auto ms = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0}).value();
   SetpointWriter w("leg");
   ASSERT_TRUE(w.reader_matched(DDS_SECS(5))) << logs();
@@ -423,4 +434,12 @@ TEST_F(SetpointTest, OutOfRangeSetpointIsClampedToTheLimitAndReportedBySuperviso
   EXPECT_DOUBLE_EQ(st.last_setpoint_clamp_applied, kKneeMax);
   EXPECT_NE(st.motors[1].flags & fi::kFlagSetpointClamped, 0);
   EXPECT_EQ(st.motors[0].flags & fi::kFlagSetpointClamped, 0);
+  // The operator sees the same report: `focrt status` (shared memory) and `focrt echo supervisor_status`
+  // (DDS, transient-local: the latest sample at once).
+  const std::string status = run(std::string(FOCRT_CLI) + " status --robot leg");
+  EXPECT_NE(status.find("last clamp motor 2 position +3.3000 -> +2.8000"), std::string::npos) << status;
+  const std::string echo =
+      run(std::string(FOCRT_CLI) + " echo supervisor_status --count 1 --duration 5 --deployment " + dir_ +
+          "/sim_leg_setpoints.yaml");
+  EXPECT_NE(echo.find("last clamp: motor 2 position +3.3000 -> +2.8000"), std::string::npos) << echo;
 }
