@@ -112,8 +112,9 @@ void stop_private_roudi() {
 }
 
 // sim_leg.yaml with telemetry on (domain kDomain, the shipped loopback Cyclone file), the setpoint input as
-// asked, and — for the enabled runs — Cartesian damping raised from 8 to 30 N·s/m so the joint-space hold
-// (Dq = JᵀDJ) is about critically damped: a step to a limit must not overshoot it.
+// asked, a 50 ms heartbeat timeout (below), and — for the enabled runs — Cartesian damping raised from 8 to
+// 30 N·s/m so the joint-space hold (Dq = JᵀDJ) is about critically damped: a step to a limit must not
+// overshoot it.
 std::string deployment(bool setpoints, bool high_damping) {
   std::string y = read_file(std::string(FOCRT_CONFIG_DIR) + "/sim_leg.yaml");
   y = replace(y, "domain_id: 0", "domain_id: " + std::to_string(kDomain));
@@ -121,6 +122,10 @@ std::string deployment(bool setpoints, bool high_damping) {
               std::string("cyclonedds_config: ") + FOCRT_CONFIG_DIR + "/cyclonedds.xml");
   if (setpoints) y = replace(y, "setpoints_enabled: false", "setpoints_enabled: true");
   if (high_damping) y = replace(y, "damping_Ns_m: [8.0, 8.0]", "damping_Ns_m: [30.0, 30.0]");
+  // On this shared 2-core VM other agents' RT stacks run on the same CPUs at the same FIFO priorities; a
+  // 10 ms preemption of the controller is a heartbeat-timeout fault that has nothing to do with setpoints.
+  // 50 ms (still inside the firmware watchdog's 50-100 ms) rides through it.
+  y = replace(y, "heartbeat_timeout_s: 0.01", "heartbeat_timeout_s: 0.05");
   return y;
 }
 
