@@ -39,6 +39,15 @@ TEST(ShippedDeployments, QuadrupedHasTwelveMotorsOnTwoBuses) {
   EXPECT_EQ(d->controller.joint.targets.size(), 12u);
 }
 
+TEST(ShippedDeployments, SetpointInputIsOffInEveryShippedDeploymentAndByDefault) {
+  EXPECT_FALSE(TelemetryConfig{}.setpoints_enabled);
+  for (const char* name : {"sim_single_motor.yaml", "sim_leg.yaml", "sim_quadruped.yaml"}) {
+    const auto d = load_deployment(kDir + "/" + name);
+    ASSERT_TRUE(d.ok()) << d.error();
+    EXPECT_FALSE(d->telemetry.setpoints_enabled) << name;
+  }
+}
+
 TEST(ShippedDeployments, SchemaDocumentationListsEveryKeyOnce) {
   Deployment d;
   SchemaDoc doc;
