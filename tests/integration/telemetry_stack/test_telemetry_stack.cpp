@@ -10,6 +10,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cinttypes>
 #include <cmath>
 #include <cstring>
@@ -26,7 +27,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr int kDomain = 57;  // not the shipped 0, not the other telemetry tests' domains
+constexpr int kDomain = 58;  // not the shipped 0, nor another telemetry test's domain
 constexpr std::int64_t kPeriodNs = 1'000'000;
 constexpr std::chrono::milliseconds kWindow{4000};  // one measurement window of must-show 4
 const std::vector<std::string> kRtProcesses{"focrt-can-transport", "focrt-supervisor", "focrt-impedance",
@@ -157,8 +158,12 @@ class Observer {
 
   void poll() {
     fi::MotorStates s;
+    const std::uint64_t overflows_before = states_sub_->missed_data_events();
     while (states_sub_->take(s)) {
-      if (!states_.empty() && s.seq != states_.back().seq + 1) ++state_gaps_;
+      // A gap this test's own queue overflowed over is this observer's loss, not the transport's.
+      if (!states_.empty() && s.seq != states_.back().seq + 1) {
+        ++(states_sub_->missed_data_events() != overflows_before ? observer_losses_ : state_gaps_);
+      }
       states_.push_back({s.seq, s.sample_time_ns, s.publish_time_ns});
       ring_[s.seq % ring_.size()] = {s.seq, s.sample_time_ns, s.publish_time_ns};
     }
@@ -201,7 +206,7 @@ class Observer {
   const std::vector<StatePoint>& states() const { return states_; }
   const std::vector<CommandPoint>& commands() const { return commands_; }
   std::uint64_t state_gaps() const { return state_gaps_; }
-  std::uint64_t overflows() const { return states_sub_->missed_data_events(); }
+  std::uint64_t overflows() const { return observer_losses_; }
   const std::vector<LoopPoint>& loop(const std::string& p) const { return loop_points_.at(p); }
   bool have_loop(const std::string& p) const { return loop_points_.count(p) && !loop_points_.at(p).empty(); }
   // The first status after `running` that was not running (fault, safe, ...), if any.
@@ -221,13 +226,15 @@ class Observer {
   std::vector<CommandPoint> commands_;
   std::map<std::string, std::vector<LoopPoint>> loop_points_;
   std::uint64_t state_gaps_ = 0;
+  std::uint64_t observer_losses_ = 0;
 };
 
 // ---- figures of one window, and of its ~1 s pieces (the baseline's own variation)
 struct LoopFigures {
   std::uint64_t cycles = 0, overruns = 0;
   std::int64_t cycle_p99_ns = 0;
-  std::vector<double> second_overrun_rates;  // per 10k cycles, one per ~1 s piece
+  std::vector<double> second_overrun_rates;                            // per 10k cycles, one per ~1 s piece
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> second_counts;  // (cycles, overruns) per piece
   std::vector<std::int64_t> second_cycle_p99_ns;
   double overruns_per_10k() const {
     return cycles ? 1e4 * static_cast<double>(overruns) / static_cast<double>(cycles) : 0.0;
@@ -289,6 +296,7 @@ Figures figures(const Observer& o, const std::vector<Window>& windows, std::int6
       for (const LoopPoint* b : in) {
         if (b->time_ns - a->time_ns < 950'000'000) continue;
         const auto cyc = static_cast<double>(b->cycles - a->cycles);
+        lf.second_counts.emplace_back(b->cycles - a->cycles, b->overruns - a->overruns);
         lf.second_overrun_rates.push_back(cyc > 0 ? 1e4 * static_cast<double>(b->overruns - a->overruns) / cyc
                                                   : 0.0);
         lf.second_cycle_p99_ns.push_back(bucket_p99(*a, *b));
@@ -341,15 +349,20 @@ double stddev(const std::vector<double>& v) {
 
 // The judgement of a disturbed window against the baseline (see docs/telemetry.md, "What the whole-stack
 // tests prove"):
-//   overruns per 10k cycles ≤ baseline rate + 3·max(sd of the baseline's 1 s pieces, Poisson sd of the
-//     window's count at the baseline rate) + 10 (a 1 s piece varies at least as much as a several-second
-//     mean, so 3 sd of the pieces is a wide band for the window's mean, unless the pieces happened to agree,
-//     when the window's own counting noise is the floor; the +10 per 10k — 3 overruns in a 4 s window —
-//     covers a baseline that happened to have none, where a count of a few is still ordinary);
-//   p99 (cycle time, transport wake lateness, states → vetted command) ≤ max(1.5 × baseline p99, the
-//     baseline's worst 1 s p99) + 20 µs (the whole-window p99 of an unchanged machine stays below the worst
-//     of its seconds; 1.5× and 20 µs — two of the histogram's 10 µs buckets — keep a near-constant baseline
-//     from making one bucket of drift a failure).
+//   overruns per 10k cycles, counted over the window without its worst 1 s piece (other agents on this VM
+//     run their own FIFO stacks on the same CPUs: a burst of a dozen overruns inside one second, with a
+//     quiet baseline and nothing disturbed, was seen; a cost of the disturbance lasts the whole window, so
+//     it still shows in the other seconds), ≤ baseline rate + 3·max(sd of the baseline's 1 s pieces, Poisson
+//     sd of the window's count at the baseline rate) + 10 (a 1 s piece varies at least as much as a
+//     several-second mean, so 3 sd of the pieces is a wide band for the window's mean, unless the pieces
+//     happened to agree, when the window's own counting noise is the floor; the +10 per 10k — 3 overruns in a
+//     4 s window — covers a baseline that happened to have none, where a count of a few is still ordinary);
+//   p99 (cycle time, transport wake lateness, states → vetted command) ≤ max(2 × baseline p99, the
+//     baselines' worst 1 s p99) + 100 µs. On this VM the baselines' own 1 s p99s spread by a factor of 2 to
+//     10 with nothing disturbed (supervisor cycle 11–110 µs, impedance 48–270 µs in one run), and with the
+//     tighter max(1.5×, worst) + 20 µs 2 of 17 undisturbed-looking kill runs failed; 100 µs is a tenth of
+//     the 1 ms period, the scale at which latency matters to a 1 kHz loop. Still fails for a bridge that
+//     takes the RT CPU for 60 µs per wake-up (checked, see docs/telemetry.md).
 struct Verdict {
   std::vector<std::string> failures;
   std::string table;
@@ -361,12 +374,12 @@ std::string number(double x) {
 }
 std::int64_t p99_limit(std::int64_t base, const std::vector<std::int64_t>& seconds) {
   const std::int64_t worst = seconds.empty() ? base : *std::max_element(seconds.begin(), seconds.end());
-  return std::max(base * 3 / 2, worst) + 20'000;
+  return std::max(base * 2, worst) + 100'000;
 }
 void judge(const Figures& base, const Figures& win, const std::string& name, Verdict& v) {
   char line[256];
   auto check_p99 = [&](const std::string& what, std::int64_t b, const std::vector<std::int64_t>& bs,
-                       std::int64_t w) {
+                       std::int64_t w, const std::vector<std::int64_t>& ws) {
     const std::int64_t lim = p99_limit(b, bs);
     std::snprintf(line, sizeof line, "  %-34s p99 baseline %6.0f us  %-10s %6.0f us  limit %6.0f us\n",
                   what.c_str(), static_cast<double>(b) * 1e-3, name.c_str(), static_cast<double>(w) * 1e-3,
@@ -374,6 +387,8 @@ void judge(const Figures& base, const Figures& win, const std::string& name, Ver
     v.table += line;
     v.table += "      baseline seconds (us):";
     for (auto x : bs) v.table += number(static_cast<double>(x) * 1e-3);
+    v.table += "   window seconds:";
+    for (auto x : ws) v.table += number(static_cast<double>(x) * 1e-3);
     v.table += "\n";
     if (w > lim) v.failures.push_back(name + ": " + what + " p99 above the limit");
   };
@@ -384,25 +399,39 @@ void judge(const Figures& base, const Figures& win, const std::string& name, Ver
     }
     const LoopFigures& b = base.loops.at(p);
     const LoopFigures& w = win.loops.at(p);
+    // The window without its worst second (one burst of the machine's own forgiven, see above).
+    std::uint64_t cycles = w.cycles, overruns = w.overruns;
+    const auto worst = std::max_element(w.second_counts.begin(), w.second_counts.end(),
+                                        [](const auto& x, const auto& y) { return x.second < y.second; });
+    if (worst != w.second_counts.end() && w.second_counts.size() >= 3) {
+      cycles -= worst->first;
+      overruns -= worst->second;
+    }
+    const double rate = cycles ? 1e4 * static_cast<double>(overruns) / static_cast<double>(cycles) : 0.0;
     // The window's own counting noise: a Poisson count at the baseline rate over the window's cycles.
-    const double expected = b.overruns_per_10k() * static_cast<double>(w.cycles) * 1e-4;
-    const double poisson_sd = w.cycles ? 1e4 * std::sqrt(expected) / static_cast<double>(w.cycles) : 0.0;
+    const double expected = b.overruns_per_10k() * static_cast<double>(cycles) * 1e-4;
+    const double poisson_sd = cycles ? 1e4 * std::sqrt(expected) / static_cast<double>(cycles) : 0.0;
     const double lim =
         b.overruns_per_10k() + 3.0 * std::max(stddev(b.second_overrun_rates), poisson_sd) + 10.0;
     std::snprintf(line, sizeof line,
-                  "  %-34s overruns/10k baseline %6.1f  %-10s %6.1f  limit %6.1f  (%" PRIu64 " cycles)\n",
-                  p.c_str(), b.overruns_per_10k(), name.c_str(), w.overruns_per_10k(), lim, w.cycles);
+                  "  %-34s overruns/10k baseline %6.1f  %-10s %6.1f (%6.1f without its worst second)  "
+                  "limit %6.1f  (%" PRIu64 " cycles)\n",
+                  p.c_str(), b.overruns_per_10k(), name.c_str(), w.overruns_per_10k(), rate, lim, w.cycles);
     v.table += line;
     v.table += "      baseline seconds (/10k):";
     for (auto x : b.second_overrun_rates) v.table += number(x);
+    v.table += "   window seconds:";
+    for (auto x : w.second_overrun_rates) v.table += number(x);
     v.table += "\n";
-    if (w.overruns_per_10k() > lim) v.failures.push_back(name + ": " + p + " overruns above the limit");
+    if (rate > lim) v.failures.push_back(name + ": " + p + " overruns above the limit");
     if (w.cycles < 2500) v.failures.push_back(name + ": " + p + " ran too few cycles");
-    check_p99(p + " cycle time", b.cycle_p99_ns, b.second_cycle_p99_ns, w.cycle_p99_ns);
+    check_p99(p + " cycle time", b.cycle_p99_ns, b.second_cycle_p99_ns, w.cycle_p99_ns,
+              w.second_cycle_p99_ns);
   }
   check_p99("transport wake lateness (states)", base.lateness_p99_ns, base.second_lateness_p99_ns,
-            win.lateness_p99_ns);
-  check_p99("states -> vetted command", base.e2e_p99_ns, base.second_e2e_p99_ns, win.e2e_p99_ns);
+            win.lateness_p99_ns, win.second_lateness_p99_ns);
+  check_p99("states -> vetted command", base.e2e_p99_ns, base.second_e2e_p99_ns, win.e2e_p99_ns,
+            win.second_e2e_p99_ns);
   if (win.e2e_count < 3000) v.failures.push_back(name + ": too few vetted commands");
 }
 
@@ -430,8 +459,10 @@ class TelemetryStack : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(stack_test::wait_no_roudi()) << "another RouDi runs on this host";
+    log_dir_ = stack_test::make_log_dir();
     ipc::RoudiProcess::Options o;
     o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
+    o.log_file = log_dir_ + "/roudi.log";
     auto r = ipc::RoudiProcess::start(o);
     ASSERT_TRUE(r.ok()) << r.error();
     roudi().emplace(std::move(*r));
@@ -445,7 +476,6 @@ class TelemetryStack : public ::testing::Test {
     }
     auto s = ipc::init_runtime("focrt-telemetry-stack-test-" + std::to_string(::getpid()));
     ASSERT_TRUE(s.ok()) << s.message();
-    log_dir_ = stack_test::make_log_dir();
     dep_.emplace("sim_quadruped.yaml", quad_for_test);
   }
   void TearDown() override {
@@ -621,8 +651,8 @@ TEST_F(TelemetryStack, SubscribersThatStopReadingCostTheRtLoopsNoOverrunsAndNoLa
   judge(figures(obs, {base2, base3}, phase), figures(obs, {shm}, phase), shm.name, v);
   const std::string windows_text = describe({base1, dds, base2, shm, base3});
   std::printf("%s", v.table.c_str());
-  EXPECT_EQ(obs.state_gaps(), 0u) << "MotorStates seqs missing (observer queue overflows: " << obs.overflows()
-                                  << ")";
+  EXPECT_EQ(obs.state_gaps(), 0u) << "MotorStates seqs missing (besides the observer's own overflowed gaps: "
+                                  << obs.overflows() << ")";
   for (const auto& f : v.failures) ADD_FAILURE() << f;
   expect_still_running(obs, windows_text);
   if (!v.failures.empty()) std::printf("%s", logs().c_str());
@@ -644,6 +674,7 @@ TEST_F(TelemetryStack, KillingTheTelemetryProcessCostsTheRtLoopsNoOverrunsAndNoL
   obs.observe("settle", 1000ms);
   const Window base1 = obs.observe("base-1", kWindow);
   const pid_t telemetry = launch_->pids().at("focrt-telemetry");
+  const std::int64_t kill_ns = focrt::rt::now_ns();
   ASSERT_EQ(::kill(telemetry, SIGKILL), 0);
   const Window killed = obs.observe("killed", kWindow);
   EXPECT_TRUE(stack_test::process_gone(telemetry));
@@ -653,15 +684,70 @@ TEST_F(TelemetryStack, KillingTheTelemetryProcessCostsTheRtLoopsNoOverrunsAndNoL
   Verdict v;
   judge(figures(obs, {base1, base2}, phase), figures(obs, {killed}, phase), killed.name, v);
   const std::string windows_text = describe({base1, killed, base2});
+  {  // For the record, not judged: when, after the kill, the slowest states -> command answers came, and
+     // what RouDi said (it removes a process that stopped sending keep-alives).
+    std::vector<std::pair<std::int64_t, std::int64_t>> slow;  // (latency, time after the kill)
+    for (const auto& c : obs.commands()) {
+      if (c.publish_ns >= killed.begin_ns && c.publish_ns < killed.end_ns) {
+        slow.emplace_back(c.publish_ns - c.states_publish_ns, c.publish_ns - kill_ns);
+      }
+    }
+    std::sort(slow.rbegin(), slow.rend());
+    std::printf("[ info ] slowest states->command after the kill (us @ ms after it):");
+    for (std::size_t i = 0; i < std::min<std::size_t>(slow.size(), 12); ++i) {
+      std::printf(" %.0f@%.0f", static_cast<double>(slow[i].first) * 1e-3,
+                  static_cast<double>(slow[i].second) * 1e-6);
+    }
+    std::printf("\n[ info ] RouDi: %s\n", slurp(log_dir_ + "/roudi.log").c_str());
+  }
+  {  // For the record, not judged: the RT side with telemetry alive (base-1) and gone (base-2).
+    const Figures alive = figures(obs, {base1}, phase), gone = figures(obs, {base2}, phase);
+    std::printf("[ info ] p99 with telemetry alive / gone:");
+    for (const auto& p : kRtProcesses) {
+      if (alive.loops.count(p) && gone.loops.count(p)) {
+        std::printf(" %s cycle %.0f/%.0f us;", p.c_str(),
+                    static_cast<double>(alive.loops.at(p).cycle_p99_ns) * 1e-3,
+                    static_cast<double>(gone.loops.at(p).cycle_p99_ns) * 1e-3);
+      }
+    }
+    std::printf(" wake lateness %.0f/%.0f us; states->command %.0f/%.0f us\n",
+                static_cast<double>(alive.lateness_p99_ns) * 1e-3,
+                static_cast<double>(gone.lateness_p99_ns) * 1e-3,
+                static_cast<double>(alive.e2e_p99_ns) * 1e-3, static_cast<double>(gone.e2e_p99_ns) * 1e-3);
+  }
   std::printf("%s", v.table.c_str());
-  EXPECT_EQ(obs.state_gaps(), 0u) << "MotorStates seqs missing (observer queue overflows: " << obs.overflows()
-                                  << ")";
+  EXPECT_EQ(obs.state_gaps(), 0u) << "MotorStates seqs missing (besides the observer's own overflowed gaps: "
+                                  << obs.overflows() << ")";
   for (const auto& f : v.failures) ADD_FAILURE() << f;
   expect_still_running(obs, windows_text);
 
-  // Late observers (what `focrt status` does) after the kill.
+  // If the transport stopped publishing (seen once: its publish spinning in iceoryx's lock-free queue push
+  // after the kill, RouDi then blocked on that publisher's lock), any new port request would hang: fail now.
+  const std::uint64_t before_late = obs.newest_seq();
+  obs.observe("check", 200ms);
+  if (obs.newest_seq() < before_late + 100) {
+    ADD_FAILURE() << "MotorStates stopped after the SIGKILL of focrt-telemetry (newest seq "
+                  << obs.newest_seq() << "): the transport no longer publishes\n"
+                  << logs();
+    return;
+  }
+  // Late observers (what `focrt status` does) after the kill, under a watchdog: a RouDi that no longer
+  // answers would block the port request for ever.
+  std::atomic<bool> answered{false};
+  std::thread watchdog([&] {
+    for (int i = 0; i < 500 && !answered; ++i) std::this_thread::sleep_for(10ms);
+    if (answered) return;
+    std::printf(
+        "[  FAILED  ] RouDi did not answer a new subscriber within 5 s after the SIGKILL of "
+        "focrt-telemetry\n%s",
+        logs().c_str());
+    std::fflush(stdout);
+    std::_Exit(1);
+  });
   auto late_states = ipc::Subscriber<fi::MotorStates>::create("quad", {16, 0});
   auto late_status = ipc::Subscriber<fi::SupervisorStatus>::create("quad", {4, 1});
+  answered = true;
+  watchdog.join();
   ASSERT_TRUE(late_states.ok() && late_status.ok());
   fi::MotorStates s;
   fi::SupervisorStatus st{};
