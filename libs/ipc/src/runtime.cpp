@@ -104,7 +104,8 @@ rt::Result<RoudiProcess> RoudiProcess::start(const Options& options) {
   }
   clean_stale_roudi_files();
 
-  std::vector<std::string> args{options.executable, "-l", options.log_level};
+  std::vector<std::string> args{options.executable, "-l", options.log_level, "-m",
+                                options.process_monitoring ? "on" : "off"};
   if (!options.config_file.empty()) {
     if (access(options.config_file.c_str(), R_OK) != 0) {
       return rt::Result<RoudiProcess>::failure("RouDi config " + options.config_file +

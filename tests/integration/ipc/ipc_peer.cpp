@@ -4,13 +4,19 @@
 //                                                         seq)
 //   focrt_ipc_peer hold ROBOT MARKER                      hold one loaned chunk, publish at 1 kHz until
 //   killed
-// Exit status: 0 ok, 2 usage, 3 runtime init failed (message on stderr), 4 no subscriber appeared.
+//   focrt_ipc_peer storm ROBOT SUBSCRIBERS                publish back to back, to SUBSCRIBERS subscribers of
+//                                                         its own, until killed: most of its time is spent
+//                                                         inside a publish, holding the port's lock
+//   focrt_ipc_peer receive ROBOT COUNT                    subscribe, exit 0 once COUNT samples arrived
+// Exit status: 0 ok, 2 usage, 3 runtime init failed (message on stderr), 4 no subscriber appeared,
+// 5 fewer than COUNT samples within 5 s.
 #include <time.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
@@ -47,6 +53,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", status.message().c_str());
     return 3;
   }
+  if (mode == "receive" && argc == 4) {
+    const long count = std::atol(argv[3]);
+    auto sub = focrt::ipc::Subscriber<MotorStates>::create(robot, {256, 0});
+    if (!sub.ok()) return 3;
+    MotorStates m;
+    long got = 0;
+    const std::int64_t deadline = focrt::rt::now_ns() + 5'000'000'000;
+    while (got < count && focrt::rt::now_ns() < deadline) {
+      if (sub->take(m)) {
+        ++got;
+      } else {
+        sleep_us(1000);
+      }
+    }
+    std::printf("received %ld\n", got);
+    return got >= count ? 0 : 5;
+  }
   auto pub = focrt::ipc::Publisher<MotorStates>::create(robot);
   if (!pub.ok()) return 3;
 
@@ -62,6 +85,15 @@ int main(int argc, char** argv) {
     }
     sleep_us(300'000);  // let the subscriber drain before the port goes away
     return 0;
+  }
+  if (mode == "storm" && argc == 4) {
+    std::vector<focrt::ipc::Subscriber<MotorStates>> subs;
+    for (long i = 0; i < std::atol(argv[3]); ++i) {
+      auto s = focrt::ipc::Subscriber<MotorStates>::create(robot, {1, 0});
+      if (!s.ok()) return 3;
+      subs.push_back(std::move(*s));
+    }
+    for (std::uint64_t seq = 1;; ++seq) pub->publish_with([&](MotorStates& m) { fill(m, seq, 0.0); });
   }
   if (mode == "hold" && argc == 4) {
     const double marker = std::atof(argv[3]);

@@ -7,6 +7,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,12 @@ class RoudiProcess {
     std::string log_file = "/dev/null";  // RouDi's stdout and stderr
     std::string log_level = "warning";
     std::chrono::milliseconds start_timeout{5000};
+    // RouDi's process monitoring (`-m on`): removes a process that has been silent for 1.5 s. Off by
+    // default because in iceoryx 2.0.3 that removal locks each of the dead process's publisher ports, and
+    // a process SIGKILLed while publishing leaves its port's (non-robust, shared-memory) mutex locked for
+    // ever: RouDi's discovery thread then blocks for good and no process can register or connect again
+    // (docs/host-stack.md, "Process death"). Off, a dead process's ports stay registered and silent.
+    bool process_monitoring = false;
   };
 
   // Fails if a RouDi already runs on this host (there can be only one) or if it does not come up in time.
@@ -60,6 +67,32 @@ class RoudiProcess {
  private:
   explicit RoudiProcess(pid_t pid) : pid_(pid) {}
   pid_t pid_ = -1;
+};
+
+// Watches a RouDi process from outside, through /proc, for the two ways it stops serving the stack: it
+// exited (iceoryx reacts to a fatal error with abort()), or one of its two service threads ("Mon+Discover":
+// discovery and monitoring; "IPC-msg-process": registration and port requests) has been blocked on a futex
+// without waking for `stuck_after` (a mutex that a dead process still owns; both threads otherwise wake
+// several times a second). It only reads /proc/<pid>, so it can neither disturb nor unblock RouDi. Not RT.
+class RoudiWatchdog {
+ public:
+  explicit RoudiWatchdog(pid_t roudi_pid,
+                         std::chrono::milliseconds stuck_after = std::chrono::milliseconds(2000));
+
+  // Samples RouDi's threads (call every few tens of ms). Returns what is wrong, once it is: "" while RouDi
+  // serves.
+  std::string poll(std::int64_t now_ns);
+
+ private:
+  struct Watched {
+    pid_t tid = -1;
+    std::string name;
+    long long switches = -1;
+    std::int64_t since_ns = 0;  // since when the thread has been blocked in futex without a switch
+  };
+  pid_t pid_;
+  std::int64_t stuck_after_ns_;
+  std::vector<Watched> threads_;
 };
 
 }  // namespace focrt::ipc
