@@ -117,10 +117,11 @@ class Launch {
     }
     return out;
   }
-  // Waits until the launcher reports `n` started processes.
+  // Waits until the launcher reports `n` started processes and the end of its start-up ("N processes
+  // started"): a process that dies before that line is a start-up failure, and the launcher stops the rest.
   bool wait_started(std::size_t n, std::chrono::seconds timeout = std::chrono::seconds(20)) const {
     const auto end = std::chrono::steady_clock::now() + timeout;
-    while (pids().size() < n) {
+    while (pids().size() < n || stderr_text().find(" processes started") == std::string::npos) {
       if (std::chrono::steady_clock::now() > end) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }

@@ -45,15 +45,19 @@ void stop_private_roudi() {
 class StackTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(wait_no_roudi()) << "another RouDi keeps running on this host";
-    focrt::ipc::RoudiProcess::Options o;
-    o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
-    auto r = focrt::ipc::RoudiProcess::start(o);
-    ASSERT_TRUE(r.ok()) << r.error();
-    private_roudi().emplace(std::move(*r));
-    std::atexit(stop_private_roudi);
-    auto s = focrt::ipc::init_runtime("focrt-stack-test-" + std::to_string(::getpid()));
-    ASSERT_TRUE(s.ok()) << s.message();
+    // A process registers with iceoryx once: several tests in one run (or --gtest_repeat) share the RouDi
+    // and the runtime of the first one.
+    if (!private_roudi()) {
+      ASSERT_TRUE(wait_no_roudi()) << "another RouDi keeps running on this host";
+      focrt::ipc::RoudiProcess::Options o;
+      o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
+      auto r = focrt::ipc::RoudiProcess::start(o);
+      ASSERT_TRUE(r.ok()) << r.error();
+      private_roudi().emplace(std::move(*r));
+      std::atexit(stop_private_roudi);
+      auto s = focrt::ipc::init_runtime("focrt-stack-test-" + std::to_string(::getpid()));
+      ASSERT_TRUE(s.ok()) << s.message();
+    }
     log_dir_ = make_log_dir();
   }
   void TearDown() override {
@@ -367,34 +371,100 @@ std::string focrt_status(const std::string& deployment, const std::string& log) 
   return read_file(log);
 }
 
-// DISABLED: intermittent (about 1 run in 3 under ctest). After the SIGKILL a newly registering process
-// sometimes sees neither MotorStates nor the supervisor's status (and an observer subscribed before the
-// kill stopped receiving ~20 ms after it in 2 of 3 runs of an earlier version), although the stack's own
-// processes stay alive and `focrt status` run by hand shows it at 1 kHz. Consistent with the iceoryx 2.0
-// chunk-ownership problem of upstream issue 2193; not resolved here (docs/host-stack.md). Run it with
-// --gtest_also_run_disabled_tests.
-TEST_F(StackTest, DISABLED_SigkillOfAPublisherDoesNotWedgeTheRest) {
-  TempDeployment dep("sim_leg.yaml", test_tuning);
-  launch_and_wait_running(dep.path, 4, "leg");
-  // focrt-impedance publishes JointCommands and a heartbeat every millisecond: a SIGKILL often lands inside
-  // a loan/publish. Before and after RouDi's clean-up of the dead process (~1.5 s), a process that registers
-  // anew (focrt status) must see the transport's MotorStates at the full rate and the supervisor's status:
-  // safe, because the controller's heartbeat stopped.
-  ASSERT_EQ(::kill(launch_->pids().at("focrt-impedance"), SIGKILL), 0);
-  const std::regex rate("robot leg: (\\d+) Hz");
-  for (const auto wait : {500ms, 2500ms}) {
-    std::this_thread::sleep_for(wait);
-    const std::string out = focrt_status(dep.path, log_dir_ + "/status.log");
+// SIGKILL of one stack process while it publishes at 1 kHz (iceoryx issue 2193, docs/host-stack.md "Process
+// death"). A process killed inside a publish leaves its port's shared-memory mutex locked for ever; RouDi
+// blocks on it for good when it removes the dead process (its monitoring, 1.5 s after the death) or when a
+// subscriber of that port comes or goes, and from then on nothing can register or connect. What must hold:
+// the survivors keep their loops and keep publishing (an observer subscribed before the kill keeps receiving
+// the survivors' topics), and a process that registers anew (`focrt status`) before and well after those
+// 1.5 s sees the stack; RouDi's service threads never stay blocked (ipc::RoudiWatchdog, sampled throughout).
+struct AfterKill {
+  std::string status_500ms, status_2500ms;  // `focrt status` output at those times after the kill
+  std::uint64_t observed_states = 0;        // MotorStates the pre-kill observer took in the last 500 ms
+  std::string roudi_wedged;                 // the watchdog's finding ("" = RouDi served throughout)
+};
+
+class StackSigkillTest : public StackTest {
+ protected:
+  AfterKill kill_while_publishing(const std::string& victim) {
+    AfterKill r;
+    TempDeployment dep("sim_leg.yaml", test_tuning);
+    auto states = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0});
+    EXPECT_TRUE(states.ok());
+    launch_and_wait_running(dep.path, 4, "leg");
+    if (HasFatalFailure()) return r;
+    std::this_thread::sleep_for(300ms);  // in steady state: every loop publishing at 1 kHz
+    focrt::ipc::RoudiWatchdog watchdog(private_roudi()->pid(), 1000ms);
+    EXPECT_EQ(::kill(launch_->pids().at(victim), SIGKILL), 0);
+    const auto killed = std::chrono::steady_clock::now();
+    // Samples the watchdog while waiting until `at` after the kill.
+    auto wait_until = [&](std::chrono::milliseconds at) {
+      while (std::chrono::steady_clock::now() < killed + at) {
+        if (r.roudi_wedged.empty()) r.roudi_wedged = watchdog.poll(focrt::rt::now_ns());
+        std::this_thread::sleep_for(20ms);
+      }
+    };
+    wait_until(500ms);
+    r.status_500ms = focrt_status(dep.path, log_dir_ + "/status1.log");
+    wait_until(2500ms);  // past the 1.5 s after which a monitoring RouDi removes the dead process
+    r.status_2500ms = focrt_status(dep.path, log_dir_ + "/status2.log");
+    fi::MotorStates m;
+    while (states->take(m)) {
+    }
+    const auto window_end = std::chrono::steady_clock::now() + 500ms;
+    while (std::chrono::steady_clock::now() < window_end) {
+      while (states->take(m)) ++r.observed_states;
+      if (r.roudi_wedged.empty()) r.roudi_wedged = watchdog.poll(focrt::rt::now_ns());
+      std::this_thread::sleep_for(20ms);
+    }
+    for (const auto& [name, pid] : launch_->pids()) {
+      if (name != victim) {
+        EXPECT_FALSE(process_gone(pid)) << name << " died after " << victim << " was killed";
+      }
+    }
+    return r;
+  }
+
+  static int status_rate_hz(const std::string& out) {
+    static const std::regex rate("robot leg: (\\d+) Hz");
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(out, m, rate)) << out;
-    EXPECT_GT(std::stoi(m[1]), 900) << out;
+    return std::regex_search(out, m, rate) ? std::stoi(m[1]) : 0;
+  }
+};
+
+TEST_F(StackSigkillTest, ControllerKilledWhilePublishingLeavesTheStackServingObservers) {
+  const AfterKill r = kill_while_publishing("focrt-impedance");
+  EXPECT_EQ(r.roudi_wedged, "");
+  for (const std::string& out : {r.status_500ms, r.status_2500ms}) {
+    EXPECT_GT(status_rate_hz(out), 900) << out;  // the transport's loop, seen by a new process
     EXPECT_NE(out.find("supervisor: safe"), std::string::npos) << out;
     EXPECT_NE(out.find("controller heartbeat timeout"), std::string::npos) << out;
   }
-  EXPECT_TRUE(focrt::ipc::roudi_running());
-  for (const char* p : {"focrt-motor-sim", "focrt-can-transport", "focrt-supervisor"}) {
-    EXPECT_FALSE(process_gone(launch_->pids().at(p))) << p;
+  EXPECT_GT(r.observed_states, 400u);  // 1 kHz for 500 ms, to the observer subscribed before the kill
+}
+
+TEST_F(StackSigkillTest, SupervisorKilledWhilePublishingLeavesTheStackServingObservers) {
+  const AfterKill r = kill_while_publishing("focrt-supervisor");
+  EXPECT_EQ(r.roudi_wedged, "");
+  // The transport keeps its loop; with no vetted command the motors' firmware watchdog has stopped them
+  // (mode 11), which is what a new observer must see.
+  for (const std::string& out : {r.status_500ms, r.status_2500ms}) {
+    EXPECT_GT(status_rate_hz(out), 900) << out;
+    EXPECT_NE(out.find("mode 11"), std::string::npos) << out;
   }
+  EXPECT_GT(r.observed_states, 400u);
+}
+
+TEST_F(StackSigkillTest, TransportKilledWhilePublishingLeavesTheStackServingObservers) {
+  const AfterKill r = kill_while_publishing("focrt-can-transport");
+  EXPECT_EQ(r.roudi_wedged, "");
+  // Nothing publishes MotorStates any more; the supervisor's loop goes on, notices and reports safe, and a
+  // new observer sees that.
+  for (const std::string& out : {r.status_500ms, r.status_2500ms}) {
+    EXPECT_NE(out.find("no MotorStates"), std::string::npos) << out;
+    EXPECT_NE(out.find("supervisor: safe"), std::string::npos) << out;
+  }
+  EXPECT_EQ(r.observed_states, 0u);
 }
 
 // ---------------------------------------------------------------------------------------------------------
