@@ -281,9 +281,21 @@ int cmd_launch(std::vector<std::string> args) {
   const std::int64_t t0 = rt::now_ns();
   std::int64_t next_line = t0;
   bool died = false;
+  // A RouDi that exits or wedges (a process SIGKILLed while holding a port lock; docs/host-stack.md,
+  // "Process death") cannot be repaired while the stack runs: stop everything and say so (exit 4).
+  std::optional<ipc::RoudiWatchdog> roudi_watch;
+  if (roudi) roudi_watch.emplace(roudi->pid());
+  bool roudi_failed = false;
   while (!failed && !stop_requested()) {
     const std::int64_t now = rt::now_ns();
     if (duration_s > 0.0 && now - t0 >= static_cast<std::int64_t>(duration_s * 1e9)) break;
+    if (roudi_watch) {
+      if (const std::string w = roudi_watch->poll(now); !w.empty()) {
+        std::fprintf(stderr, "%sfocrt launch: %s; stopping the stack\n", tty && demo ? "\n" : "", w.c_str());
+        roudi_failed = true;
+        break;
+      }
+    }
     for (const auto& e : group.reap()) {
       std::fprintf(stderr, "%sfocrt launch: %s (log: %s/%s.log)\n", tty && demo ? "\n" : "",
                    e.describe().c_str(), log_dir.c_str(), e.name.c_str());
@@ -324,6 +336,7 @@ int cmd_launch(std::vector<std::string> args) {
   std::fprintf(stderr, "focrt launch: stopped\n");
   if (failed) status = 1;
   if (died && status == 0) status = 1;
+  if (roudi_failed) status = 4;
 
   if (summary) {
     const robot::ProbeSummary& s = *summary;
