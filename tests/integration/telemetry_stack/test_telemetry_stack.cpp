@@ -53,7 +53,7 @@ std::string quad_for_test(std::string yaml) {
   yaml = stack_test::replace(yaml, "domain_id: 0", "domain_id: " + std::to_string(kDomain));
   yaml = stack_test::replace(yaml, "cyclonedds_config: config/cyclonedds.xml",
                              "cyclonedds_config: " FOCRT_CONFIG_DIR "/cyclonedds.xml");
-  yaml = stack_test::replace(yaml, "motor_states_hz: 1000.0", "motor_states_hz: 1000.0");
+  yaml = std::regex_replace(yaml, std::regex("motor_states_hz: [0-9.]+"), "motor_states_hz: 1000.0");
   // The supervisor's reaction thresholds, widened: on this shared 2-core VM (other agents run their own
   // stacks at the same FIFO priorities on the same CPUs) the controller's heartbeat was more than 10 cycles
   // late, or a simulated motor 20 replies stale, in 5 of 6 runs of ~25 s, mostly before any disturbance.
