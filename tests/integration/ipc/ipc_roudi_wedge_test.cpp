@@ -23,7 +23,10 @@ namespace focrt::ipc {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
-constexpr int kVictims = 4;  // each dies inside a publish with a probability well above one half
+constexpr int kVictims = 4;  // killed before checking that RouDi still serves
+// Killed one by one until RouDi wedges: a storm publisher dies inside a publish, holding the lock, in
+// roughly half the kills or more (fewer on a loaded machine).
+constexpr int kMaxVictimsUntilWedge = 12;
 
 std::string log_path(const std::string& what) {
   return "/tmp/focrt-ipc-wedge-" + what + "-" + std::to_string(getpid()) + ".log";
@@ -94,13 +97,13 @@ TEST(IpcRoudiWedge, MonitoringRoudiWedgesOnRemovingSuchAPublisherAndTheWatchdogS
   RoudiWatchdog w(roudi->pid(), std::chrono::milliseconds(1000));
   std::string finding;
   std::int64_t last_kill = 0;
-  for (int i = 0; i < kVictims && finding.empty(); ++i) {
+  for (int i = 0; i < kMaxVictimsUntilWedge && finding.empty(); ++i) {
     kill_a_storm_publisher("wedge", 300);
     last_kill = rt::now_ns();
     // Monitoring removes the dead process after 1.5 s of silence; the watchdog needs 1 s more.
     finding = watch(w, 3500);
   }
-  ASSERT_NE(finding, "") << "no victim died holding its port's lock: raise kVictims";
+  ASSERT_NE(finding, "") << "no victim died holding its port's lock: raise kMaxVictimsUntilWedge";
   EXPECT_NE(finding.find("wedged"), std::string::npos) << finding;
   EXPECT_LT(rt::now_ns() - last_kill, 3500 * kMs);
   // The wedge is real: a process that registers now does not get through.
@@ -116,7 +119,7 @@ TEST(IpcRoudiWedge, NewSubscriberOnADeadPublishersTopicWedgesRoudiAndTheWatchdog
   ASSERT_TRUE(roudi);
   RoudiWatchdog w(roudi->pid(), std::chrono::milliseconds(1000));
   std::string finding;
-  for (int i = 0; i < kVictims && finding.empty(); ++i) {
+  for (int i = 0; i < kMaxVictimsUntilWedge && finding.empty(); ++i) {
     const std::string topic = "victim" + std::to_string(i);
     kill_a_storm_publisher(topic, 300);
     EXPECT_EQ(watch(w, 300), "");  // the death alone changes nothing
@@ -125,7 +128,7 @@ TEST(IpcRoudiWedge, NewSubscriberOnADeadPublishersTopicWedgesRoudiAndTheWatchdog
     kill(late, SIGKILL);
     (void)test::wait_exit(late, std::chrono::seconds(2));
   }
-  ASSERT_NE(finding, "") << "no victim died holding its port's lock: raise kVictims";
+  ASSERT_NE(finding, "") << "no victim died holding its port's lock: raise kMaxVictimsUntilWedge";
   EXPECT_NE(finding.find("wedged"), std::string::npos) << finding;
   (void)roudi->stop(std::chrono::milliseconds(1000));
   EXPECT_FALSE(roudi_running());
