@@ -2,6 +2,7 @@
 # systemd notification, the process table) and the test-only allocation guard.
 add_library(focrt_rt STATIC
   src/latency_histogram.cpp
+  src/loop_watchdog.cpp
   src/process_setup.cpp
   src/stop_signal.cpp
   src/systemd_notify.cpp)

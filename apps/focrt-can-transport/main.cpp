@@ -24,6 +24,7 @@
 #include "focrt/robot/app_options.hpp"
 #include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
+#include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/periodic_loop.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
@@ -150,10 +151,17 @@ int main(int argc, char** argv) {
   const std::int64_t start_ns = focrt::rt::now_ns();
   std::int64_t next_stats_ns = start_ns + 1'000'000'000;
   auto& t = *cycle;
+  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
+  auto watchdog = focrt::rt::LoopWatchdog::start(kProcess);
+  if (!watchdog) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, watchdog.error().c_str());
+    return 1;
+  }
 #if FOCRT_APP_ALLOC_GUARD
   focrt::rt::AllocationGuard guard;
 #endif
   loop.run([&](const focrt::rt::CycleInfo& info) {
+    (*watchdog)->beat();
     if (cmd_sub->take_latest(commands) > 0) t.offer_commands(commands);
     // The reply deadline counts from when the queries actually left (a late wake-up still gets the full
     // reply budget), but never past 0.9 of the period: the cycle must end before the next release.
@@ -202,6 +210,7 @@ int main(int argc, char** argv) {
   });
 
   // ---- deactivate: the motors are left stopped, whatever the supervisor last commanded.
+  (*watchdog)->stop();
   long long allocations = -1;
 #if FOCRT_APP_ALLOC_GUARD
   allocations = static_cast<long long>(guard.allocations());

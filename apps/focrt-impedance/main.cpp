@@ -16,10 +16,12 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/app_options.hpp"
 #include "focrt/robot/impedance.hpp"
 #include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
+#include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
@@ -32,34 +34,16 @@ namespace {
 constexpr const char* kName = "focrt-impedance";
 using namespace focrt;
 
-void usage() {
-  std::fprintf(
-      stderr,
-      "usage: focrt-impedance --deployment FILE\n"
-      "  Wakes on MotorStates and publishes JointCommands (plus a heartbeat) from the deployment's\n"
-      "  controller: section (joint-space or Cartesian leg impedance, torque or position output).\n");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--deployment" && i + 1 < argc) {
-      path = argv[++i];
-    } else if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    } else {
-      usage();
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    usage();
-    return 2;
-  }
+  robot::AppOptions cli(
+      kName,
+      "  Wakes on MotorStates and publishes JointCommands (plus a heartbeat) from the deployment's\n"
+      "  controller: section (joint-space or Cartesian leg impedance, torque or position output).");
+  cli.add_deployment(&path);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
   auto dep = config::load_deployment(path);
   if (!dep) {
     std::fprintf(stderr, "%s\n", dep.error().c_str());
@@ -147,12 +131,19 @@ int main(int argc, char** argv) {
     });
     notifier.kick_if_due(now);
   };
+  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
+  auto watchdog = rt::LoopWatchdog::start(kName);
+  if (!watchdog) {
+    std::fprintf(stderr, "%s: %s\n", kName, watchdog.error().c_str());
+    return 1;
+  }
 #if FOCRT_APP_ALLOC_GUARD
   rt::AllocationGuard guard;
 #endif
   loop.run(
       *waiter,
       [&](const rt::DataCycleInfo& info) {
+        (*watchdog)->beat();
         if (states_sub->take_latest(states) == 0) return;
         wake.record(info.wake_ns - states.publish_time_ns);
         if (sp_sub && sp_sub->take_latest(setpoints) > 0) ctl.on_setpoints(setpoints);
@@ -169,8 +160,12 @@ int main(int argc, char** argv) {
         });
         stats_tick(info.wake_ns);
       },
-      [&](const rt::DataCycleInfo& info) { stats_tick(info.wake_ns); });
+      [&](const rt::DataCycleInfo& info) {
+        (*watchdog)->beat();
+        stats_tick(info.wake_ns);
+      });
 
+  (*watchdog)->stop();
   long long allocations = -1;
 #if FOCRT_APP_ALLOC_GUARD
   allocations = static_cast<long long>(guard.allocations());

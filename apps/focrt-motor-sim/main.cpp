@@ -25,6 +25,7 @@
 #include "focrt/robot/app_options.hpp"
 #include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
+#include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/sim/sim_rig.hpp"
@@ -177,10 +178,17 @@ int main(int argc, char** argv) {
   const std::int64_t start_ns = focrt::rt::now_ns();
   std::int64_t next_stats_ns = start_ns + 1'000'000'000;
   focrt::rt::StopFlag& stop = focrt::rt::process_stop_flag();
+  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
+  auto watchdog = focrt::rt::LoopWatchdog::start(kProcess);
+  if (!watchdog) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, watchdog.error().c_str());
+    return 1;
+  }
 #if FOCRT_APP_ALLOC_GUARD
   focrt::rt::AllocationGuard guard;  // the stepping thread, from its first chunk on
 #endif
   r.run(stop, [&](const focrt::sim::ChunkInfo& info) {
+    (*watchdog)->beat();
     if (truth_pub) {
       truth_pub->publish_with([&](focrt::sim::SimTruth& t) {
         t.motor_count = static_cast<std::uint32_t>(sim.motor_count());
@@ -227,6 +235,7 @@ int main(int argc, char** argv) {
   });
 
   // ---- deactivate
+  (*watchdog)->stop();
   long long allocations = -1;
 #if FOCRT_APP_ALLOC_GUARD
   allocations = static_cast<long long>(guard.allocations());

@@ -25,10 +25,12 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/app_options.hpp"
 #include "focrt/robot/loop_report.hpp"
 #include "focrt/robot/supervisor.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
+#include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
@@ -41,36 +43,18 @@ namespace {
 constexpr const char* kName = "focrt-supervisor";
 using namespace focrt;
 
-void usage() {
-  std::fprintf(
-      stderr,
-      "usage: focrt-supervisor --deployment FILE\n"
-      "  The only source of MotorCommands: pushes each motor's firmware keys (motors[].firmware) through\n"
-      "  focrt-can-transport's diagnostic proxy and reads them back, then forwards the controller's\n"
-      "  JointCommands after vetting them against the deployment's limits, and commands the safe action\n"
-      "  (supervisor.safe_action) on any fault. SIGTERM/SIGINT stop every motor and end the process.\n");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--deployment" && i + 1 < argc) {
-      path = argv[++i];
-    } else if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    } else {
-      usage();
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    usage();
-    return 2;
-  }
+  robot::AppOptions cli(
+      kName,
+      "  The only source of MotorCommands: pushes each motor's firmware keys (motors[].firmware) through\n"
+      "  focrt-can-transport's diagnostic proxy and reads them back, then forwards the controller's\n"
+      "  JointCommands after vetting them against the deployment's limits, and commands the safe action\n"
+      "  (supervisor.safe_action) on any fault. SIGTERM/SIGINT stop every motor and end the process.");
+  cli.add_deployment(&path);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
   // ---- configure
   auto dep = config::load_deployment(path);
   if (!dep) {
@@ -240,12 +224,19 @@ int main(int argc, char** argv) {
     });
     notifier.kick_if_due(now);
   };
+  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
+  auto watchdog = rt::LoopWatchdog::start(kName);
+  if (!watchdog) {
+    std::fprintf(stderr, "%s: %s\n", kName, watchdog.error().c_str());
+    return 1;
+  }
 #if FOCRT_APP_ALLOC_GUARD
   rt::AllocationGuard guard;
 #endif
   loop.run(
       *waiter,
       [&](const rt::DataCycleInfo& info) {
+        (*watchdog)->beat();
         const std::int64_t now = info.wake_ns;
         if (hb_sub->take_latest(hb) > 0) sup.on_heartbeat(hb, now);
         bool new_states = false;
@@ -262,12 +253,14 @@ int main(int argc, char** argv) {
         stats_tick(now);
       },
       [&](const rt::DataCycleInfo& info) {
+        (*watchdog)->beat();
         if (sup.on_states_timeout(info.wake_ns, out)) publish_out(rt::now_ns());
         publish_status(rt::now_ns());
         stats_tick(info.wake_ns);
       });
 
   // ---- deactivate: every motor stopped.
+  (*watchdog)->stop();
   const std::int64_t now = rt::now_ns();
   sup.shutdown(now, out);
   publish_out(now);

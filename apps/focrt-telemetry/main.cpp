@@ -4,35 +4,29 @@
 #include <string>
 
 #include "focrt/config/deployment.hpp"
+#include "focrt/robot/app_options.hpp"
 #include "telemetry_app.hpp"
 
 int main(int argc, char** argv) {
   focrt::telemetry_app::Options opt;
   std::string deployment;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--duration" && i + 1 < argc) {
-      opt.duration_s = std::atof(argv[++i]);
-    } else if (a == "--queue" && i + 1 < argc) {
-      opt.queue_capacity = std::strtoull(argv[++i], nullptr, 10);
-    } else if (a == "--deployment" && i + 1 < argc) {  // the RT processes' spelling, accepted too
-      deployment = argv[++i];
-    } else if (a == "--verbose") {
-      opt.verbose = true;
-    } else if (deployment.empty() && !a.empty() && a[0] != '-') {
-      deployment = a;
-    } else {
-      deployment.clear();
-      break;
-    }
-  }
+  unsigned queue = static_cast<unsigned>(opt.queue_capacity);
+  focrt::robot::AppOptions cli(
+      "focrt-telemetry",
+      "  Bridges the robot's shared-memory topics to DDS (and, where the deployment enables it,\n"
+      "  DDS setpoints back to focrt-supervisor). Below the RT processes' priorities.");
+  cli.accept_positional(&deployment, "DEPLOYMENT.yaml")
+      .add_deployment(&deployment, false)
+      .add_duration(&opt.duration_s)
+      .add_unsigned("--queue", "N", &queue,
+                    "samples queued per shared-memory topic (default 256, at most 256)", 1, 256)
+      .add_verbose(&opt.verbose);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
   if (deployment.empty()) {
-    std::fprintf(
-        stderr,
-        "usage: focrt-telemetry DEPLOYMENT.yaml | --deployment DEPLOYMENT.yaml  [--duration S] [--queue N] "
-        "[--verbose]\n");
+    std::fprintf(stderr, "focrt-telemetry: a deployment is required\n%s", cli.usage().c_str());
     return 2;
   }
+  opt.queue_capacity = queue;
   auto d = focrt::config::load_deployment(deployment);
   if (!d) {
     std::fprintf(stderr, "%s\n", d.error().c_str());

@@ -120,8 +120,15 @@ AppOptions& AppOptions::add_choice(std::string name, std::vector<std::string> ch
               }});
 }
 
+AppOptions& AppOptions::accept_positional(std::string* out, std::string value_name) {
+  positional_ = out;
+  positional_name_ = std::move(value_name);
+  return *this;
+}
+
 std::string AppOptions::usage() const {
   std::string u = "usage: " + process_;
+  if (positional_) u += " " + positional_name_;
   for (const auto& o : options_) {
     if (o.required) u += " " + o.name + " " + o.value_name;
   }
@@ -144,6 +151,7 @@ std::optional<int> AppOptions::parse(int argc, const char* const* argv) {
     std::fprintf(stderr, "%s: %s\n%s", process_.c_str(), what.c_str(), usage().c_str());
     return 2;
   };
+  bool positional_seen = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -153,6 +161,12 @@ std::optional<int> AppOptions::parse(int argc, const char* const* argv) {
     Option* match = nullptr;
     for (auto& o : options_) {
       if (o.name == a) match = &o;
+    }
+    if (!match && positional_ && !a.empty() && a[0] != '-') {
+      if (positional_seen) return fail("a second " + positional_name_ + " '" + a + "'");
+      *positional_ = a;
+      positional_seen = true;
+      continue;
     }
     if (!match) return fail("unknown argument '" + a + "'");
     std::string value;

@@ -1,5 +1,7 @@
 #include "focrt/robot/launcher.hpp"
 
+#include "focrt/rt/loop_watchdog.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -94,8 +96,10 @@ std::string ProcessGroup::Exit::describe() const {
     std::snprintf(buf, sizeof(buf), "%s (pid %d) was killed by signal %d (%s)", name.c_str(),
                   static_cast<int>(pid), WTERMSIG(wait_status), strsignal(WTERMSIG(wait_status)));
   } else {
-    std::snprintf(buf, sizeof(buf), "%s (pid %d) exited with status %d", name.c_str(), static_cast<int>(pid),
-                  WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1);
+    const int code = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
+    std::snprintf(buf, sizeof(buf), "%s (pid %d) exited with status %d%s", name.c_str(),
+                  static_cast<int>(pid), code,
+                  code == rt::kExitLoopStuck ? " (its RT loop was stuck: see its log)" : "");
   }
   return buf;
 }

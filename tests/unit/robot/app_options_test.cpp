@@ -96,5 +96,21 @@ TEST(AppOptions, UsageListsEveryOptionAndTheRequiredOne) {
   EXPECT_NE(u.find("how many"), std::string::npos) << u;
 }
 
+TEST(AppOptions, OneBareArgumentIsThePositionalASecondIsAnError) {
+  auto run = [](std::vector<const char*> argv, std::string* out) {
+    AppOptions cli("focrt-x", "");
+    cli.accept_positional(out, "DEPLOYMENT.yaml").add_deployment(out, false);
+    testing::internal::CaptureStderr();
+    const auto status = cli.parse(static_cast<int>(argv.size()), argv.data());
+    testing::internal::GetCapturedStderr();
+    return status;
+  };
+  std::string d;
+  EXPECT_FALSE(run({"focrt-x", "leg.yaml"}, &d).has_value());
+  EXPECT_EQ(d, "leg.yaml");
+  EXPECT_EQ(run({"focrt-x", "a.yaml", "b.yaml"}, &d), 2);
+  EXPECT_EQ(run({"focrt-x", "-x"}, &d), 2);
+}
+
 }  // namespace
 }  // namespace focrt::robot

@@ -10,3 +10,4 @@ focrt_add_gtest(NAME test_rt_process LABEL unit SOURCES process_setup_test.cpp p
 focrt_add_gtest(NAME test_rt_systemd_units LABEL unit SOURCES systemd_units_test.cpp LIBS focrt::rt)
 target_compile_definitions(test_rt_systemd_units PRIVATE
                            FOCRT_SYSTEMD_UNIT_DIR="${PROJECT_SOURCE_DIR}/rt/systemd")
+focrt_add_gtest(NAME test_rt_loop_watchdog LABEL unit SOURCES loop_watchdog_test.cpp LIBS focrt::rt)

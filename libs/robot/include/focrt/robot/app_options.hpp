@@ -34,6 +34,9 @@ class AppOptions {
   AppOptions& add_choice(std::string name, std::vector<std::string> choices, std::string* out,
                          std::string help);
 
+  // One bare (non-option) argument lands in `out` (focrt-telemetry DEPLOYMENT.yaml); a second is an error.
+  AppOptions& accept_positional(std::string* out, std::string value_name);
+
   // Parses argv. Returns nothing when the process should go on; otherwise the exit status it should
   // return with: 0 after --help (usage on stdout), 2 after a usage error (message and usage on stderr).
   std::optional<int> parse(int argc, const char* const* argv);
@@ -54,6 +57,8 @@ class AppOptions {
   std::string process_;
   std::string summary_;
   std::vector<Option> options_;
+  std::string* positional_ = nullptr;
+  std::string positional_name_;
 };
 
 }  // namespace focrt::robot

@@ -1,0 +1,81 @@
+#include "focrt/rt/loop_watchdog.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <ctime>
+#include <utility>
+
+#include "focrt/rt/clock.hpp"
+
+namespace focrt::rt {
+
+LoopWatchdog::LoopWatchdog(LoopWatchdogOptions options) : options_(std::move(options)) {
+  message_ = options_.process + ": RT loop stuck (no cycle for " +
+             std::to_string(options_.stuck_after_ns / 1'000'000) + " ms): ending the process (exit " +
+             std::to_string(kExitLoopStuck) +
+             ") so that its CPU is freed and the motors stop through their watchdogs. Known cause: the "
+             "iceoryx 2.0 publisher livelock after a subscriber process was killed inside take() "
+             "(docs/host-stack.md); restart the stack.\n";
+}
+
+Result<std::unique_ptr<LoopWatchdog>> LoopWatchdog::start(LoopWatchdogOptions options) {
+  if (options.stuck_after_ns <= 0 || options.check_period_ns <= 0 ||
+      options.check_period_ns > options.stuck_after_ns) {
+    return Result<std::unique_ptr<LoopWatchdog>>::failure(
+        "loop watchdog: need 0 < check period <= stuck-after time");
+  }
+  std::unique_ptr<LoopWatchdog> w(new LoopWatchdog(std::move(options)));
+  LoopWatchdog* raw = w.get();
+  w->thread_ = std::thread([raw] { raw->watch(); });
+  return w;
+}
+
+LoopWatchdog::~LoopWatchdog() {
+  stop();
+}
+
+void LoopWatchdog::stop() noexcept {
+  stopping_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+void LoopWatchdog::watch() noexcept {
+  // One FIFO priority above the loop it watches (inherited at creation): a loop spinning at its own
+  // priority must not be able to starve its watchdog. Without RT scheduling this is a no-op.
+  int policy = 0;
+  sched_param sp{};
+  if (pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO &&
+      sp.sched_priority < sched_get_priority_max(SCHED_FIFO)) {
+    sp.sched_priority += 1;
+    (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  }
+  std::uint64_t last_beats = beats_.load(std::memory_order_relaxed);
+  std::int64_t last_change_ns = now_ns();
+  std::int64_t next_ns = last_change_ns;
+  while (!stopping_.load(std::memory_order_acquire)) {
+    next_ns += options_.check_period_ns;
+    const timespec ts = to_timespec(next_ns);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    const std::int64_t now = now_ns();
+    if (next_ns < now - options_.check_period_ns) next_ns = now;  // we were starved: do not catch up
+    const std::uint64_t beats = beats_.load(std::memory_order_relaxed);
+    if (beats != last_beats) {
+      last_beats = beats;
+      last_change_ns = now;
+      continue;
+    }
+    if (now - last_change_ns < options_.stuck_after_ns || stopping_.load(std::memory_order_acquire)) continue;
+    if (options_.on_stuck) {
+      options_.on_stuck(now - last_change_ns);
+      return;
+    }
+    (void)!::write(STDERR_FILENO, message_.data(), message_.size());
+    ::_exit(kExitLoopStuck);
+  }
+}
+
+}  // namespace focrt::rt
