@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -36,15 +37,28 @@ bool wait_for(std::chrono::milliseconds timeout, bool want_running) {
 
 }  // namespace
 
-bool roudi_running() noexcept {
+namespace {
+bool socket_answers(const std::string& path) noexcept {
   const int fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0) return false;
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
-  std::strncpy(addr.sun_path, kRoudiSocketPath, sizeof(addr.sun_path) - 1);
+  std::strncpy(addr.sun_path, path.c_str(), sizeof(addr.sun_path) - 1);
   const bool alive = connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) == 0;
   close(fd);
   return alive;
+}
+}  // namespace
+
+bool roudi_running() noexcept {
+  return socket_answers(kRoudiSocketPath);
+}
+
+bool runtime_died(const std::string& app_name) noexcept {
+  if (app_name.empty() || app_name.find('/') != std::string::npos) return false;
+  const std::string path = "/tmp/" + app_name;
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISSOCK(st.st_mode) && !socket_answers(path);
 }
 
 std::string roudi_not_running_message() {

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/runtime.hpp"
 #include "focrt/robot/impedance.hpp"
 #include "focrt/robot/joint_map.hpp"
 #include "focrt/robot/leg.hpp"
@@ -42,14 +43,21 @@ rt::Result<StackProbe> StackProbe::create(const config::Deployment& d) {
   using R = rt::Result<StackProbe>;
   ipc::SubscriberOptions deep;
   deep.queue_capacity = kDeepQueue;
-  auto s = ipc::Subscriber<interfaces::MotorStates>::create(d.robot, deep);
+  // A process that died (SIGKILL) may have died inside a publish, leaving its port locked: subscribing to
+  // its topics would then wedge RouDi (docs/host-stack.md, "Process death"). Its topics get a subscriber
+  // on a topic nobody publishes instead, which stays empty.
+  auto topic_of = [&](const char* process) -> std::string_view {
+    return ipc::runtime_died(std::string(process) + "-" + d.robot) ? "gone" : std::string_view();
+  };
+  auto s = ipc::Subscriber<interfaces::MotorStates>::create(d.robot, deep, topic_of("focrt-can-transport"));
   if (!s) return R::failure(s.error());
-  auto c = ipc::Subscriber<interfaces::MotorCommands>::create(d.robot, deep);
+  auto c = ipc::Subscriber<interfaces::MotorCommands>::create(d.robot, deep, topic_of("focrt-supervisor"));
   if (!c) return R::failure(c.error());
   ipc::SubscriberOptions latest;
   latest.queue_capacity = 4;
   latest.history_request = 1;
-  auto st = ipc::Subscriber<interfaces::SupervisorStatus>::create(d.robot, latest);
+  auto st =
+      ipc::Subscriber<interfaces::SupervisorStatus>::create(d.robot, latest, topic_of("focrt-supervisor"));
   if (!st) return R::failure(st.error());
   auto impl = std::unique_ptr<Impl>(new Impl{d,
                                              std::move(*s),
@@ -72,7 +80,8 @@ rt::Result<StackProbe> StackProbe::create(const config::Deployment& d) {
                                              {},
                                              false});
   for (const auto& name : {"focrt-can-transport", "focrt-supervisor", "focrt-impedance", "focrt-motor-sim"}) {
-    auto l = ipc::Subscriber<interfaces::LoopStats>::create(d.robot, latest, name);
+    const std::string topic = topic_of(name).empty() ? std::string(name) : std::string(name) + ".gone";
+    auto l = ipc::Subscriber<interfaces::LoopStats>::create(d.robot, latest, topic);
     if (!l) return R::failure(l.error());
     impl->loop_stats.emplace_back(name, std::move(*l));
   }
