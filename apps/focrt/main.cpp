@@ -315,6 +315,12 @@ int cmd_launch(std::vector<std::string> args) {
   if (probe) probe->poll();
   if (tty && demo) std::fprintf(stdout, "\n");
 
+  // A wedged RouDi would hold every process in its iceoryx deregistration until SIGKILL: end it first.
+  if (roudi_failed && roudi) {
+    if (auto s = roudi->stop(std::chrono::milliseconds(200)); !s)
+      std::fprintf(stderr, "focrt launch: stopping RouDi: %s\n", s.message().c_str());
+    roudi.reset();
+  }
   // 5. Stop in reverse order, then RouDi.
   for (const auto& e : group.stop_all()) {
     const bool clean = WIFEXITED(e.wait_status) && WEXITSTATUS(e.wait_status) == 0;
