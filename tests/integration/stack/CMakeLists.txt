@@ -5,6 +5,8 @@ if(TARGET focrt-motor-sim AND TARGET focrt-can-transport)
   target_include_directories(test_stack SYSTEM PRIVATE $<TARGET_PROPERTY:focrt_protocol,INTERFACE_INCLUDE_DIRECTORIES>
                              ${PROJECT_SOURCE_DIR}/libs/sim/include)
   target_compile_definitions(test_stack PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                             FOCRT_CLI="$<TARGET_FILE:focrt>" FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
-  add_dependencies(test_stack focrt focrt-supervisor focrt-impedance focrt-motor-sim focrt-can-transport)
+                             FOCRT_CLI="$<TARGET_FILE:focrt>" FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps"
+                             FOCRT_IPC_PEER="$<TARGET_FILE:focrt_ipc_peer>")
+  add_dependencies(test_stack focrt focrt-supervisor focrt-impedance focrt-motor-sim focrt-can-transport
+                   focrt_ipc_peer)
 endif()
