@@ -314,9 +314,9 @@ TEST_F(IpcRoudi, PublisherKilledWithSigkillDoesNotWedgeTheOthers) {
   EXPECT_EQ(test::wait_exit(next, std::chrono::seconds(10)), std::optional<int>(0))
       << test::read_file(log_path("next"));
   EXPECT_TRUE(roudi_running());
-  // RouDi 2.0.3 aborts on shutdown (POSH__ROUDI_PROCESS_SHUTDOWN_FAILED) if a dead process is still
-  // registered: give its monitoring (1.5 s of silence) time to remove the victim before the reaper stops it.
-  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  // The victim stays registered (focrt's RouDi runs without process monitoring, docs/host-stack.md "Process
+  // death"), so RouDi 2.0.3 aborts when the reaper stops it (POSH__ROUDI_PROCESS_SHUTDOWN_FAILED, after
+  // SIGTERM to the dead pid fails); RoudiProcess::stop() removes what it leaves.
 }
 
 }  // namespace
