@@ -10,8 +10,9 @@
 // (or after --duration) stops them in reverse order and removes what it created (RouDi and its shared
 // memory and socket, if it started it; its default log directory when everything ended cleanly).
 // --demo adds the live status line and the summary of ./dev demo, and the exit status says whether the leg
-// tracked its trajectory. A RouDi it started that wedges or exits stops the stack: exit 4 (docs/host-stack.md,
-// "Process death"). The logic lives in libs/robot (launcher, stack_probe) and libs/telemetry (tools).
+// tracked its trajectory. A RouDi it started that wedges or exits stops the stack: exit 4
+// (docs/host-stack.md, "Process death"). The logic lives in libs/robot (launcher, stack_probe) and
+// libs/telemetry (tools).
 #include <sys/stat.h>
 #include <unistd.h>
 
