@@ -659,11 +659,13 @@ TEST_F(TelemetryStack, SubscribersThatStopReadingCostTheRtLoopsNoOverrunsAndNoLa
 }
 
 // Must show 4, the second half: SIGKILL of focrt-telemetry while it bridges. base-1 (telemetry running),
-// the kill, a window from the kill (RouDi notices the dead process and releases its ports inside it), and
-// base-2 (the stack without telemetry); the window is judged against both baselines. Then the iceoryx side
-// of the kill (cf. iceoryx issue 2193 for killed publishers; focrt-telemetry publishes nothing on shared
-// memory): the subscribers that existed before the kill go on receiving, and subscribers created after it
-// receive MotorStates and SupervisorStatus.
+// the kill, a window from the kill, and base-2 (the stack without telemetry; focrt's RouDi runs with
+// process monitoring off, so the dead process's queues stay connected and fill); the window is judged
+// against both baselines. Then the iceoryx side of the kill: the subscribers that existed before the kill
+// go on receiving, and subscribers created after it receive MotorStates and SupervisorStatus. Known
+// residual hazard (docs/host-runtime.md, "loop"): a kill that lands inside one of telemetry's take() calls
+// leaks an index of its queue and the transport's next publish into it livelocks; the transport's
+// LoopWatchdog then ends it (exit 70) and this test fails, as it should: the requirement is not met then.
 TEST_F(TelemetryStack, KillingTheTelemetryProcessCostsTheRtLoopsNoOverrunsAndNoLatency) {
   Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "120"}, log_dir_);
   ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
