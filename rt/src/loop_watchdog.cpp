@@ -1,7 +1,5 @@
 #include "focrt/rt/loop_watchdog.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,6 +7,7 @@
 #include <utility>
 
 #include "focrt/rt/clock.hpp"
+#include "focrt/rt/process_setup.hpp"
 
 namespace focrt::rt {
 
@@ -45,13 +44,7 @@ void LoopWatchdog::stop() noexcept {
 void LoopWatchdog::watch() noexcept {
   // One FIFO priority above the loop it watches (inherited at creation): a loop spinning at its own
   // priority must not be able to starve its watchdog. Without RT scheduling this is a no-op.
-  int policy = 0;
-  sched_param sp{};
-  if (pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO &&
-      sp.sched_priority < sched_get_priority_max(SCHED_FIFO)) {
-    sp.sched_priority += 1;
-    (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-  }
+  (void)raise_thread_one_fifo_priority();
   std::uint64_t last_beats = beats_.load(std::memory_order_relaxed);
   std::int64_t last_change_ns = now_ns();
   std::int64_t next_ns = last_change_ns;

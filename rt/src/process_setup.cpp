@@ -2,6 +2,7 @@
 
 #include <alloca.h>
 #include <malloc.h>
+#include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -147,6 +148,18 @@ RtSetupReport setup_realtime(const RtConfig& config) {
   report.ok = true;
   report.message = warnings;
   return report;
+}
+
+bool raise_thread_one_fifo_priority() noexcept {
+  // The kernel's view of this thread, not glibc's: pthread_getschedparam() answers from a per-thread cache
+  // that a thread inherits from its creator, and that cache goes stale when the creator changed its policy
+  // with sched_setscheduler() (as setup_realtime does) after glibc had cached it. On Linux the sched_*
+  // calls with pid 0 act on the calling thread.
+  if (sched_getscheduler(0) != SCHED_FIFO) return false;
+  sched_param sp{};
+  if (sched_getparam(0, &sp) != 0 || sp.sched_priority >= sched_get_priority_max(SCHED_FIFO)) return false;
+  sp.sched_priority += 1;
+  return sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
 }
 
 void leave_realtime() noexcept {

@@ -1,5 +1,7 @@
 #include "focrt/sim/sim_runner.hpp"
 
+#include "focrt/rt/process_setup.hpp"
+
 #include <linux/futex.h>
 #include <pthread.h>
 #include <sched.h>
@@ -73,13 +75,7 @@ void SimRunner::notify() noexcept {
 void SimRunner::receive_loop(std::size_t bus) {
   // One FIFO priority above the stepping thread (inherited at creation), so a frame is handed over at
   // once even while the stepping thread computes; without RT scheduling this is a no-op.
-  int policy = 0;
-  sched_param sp{};
-  if (pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO &&
-      sp.sched_priority < sched_get_priority_max(SCHED_FIFO)) {
-    sp.sched_priority += 1;
-    (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-  }
+  (void)rt::raise_thread_one_fifo_priority();
   Ring& ring = *rings_[bus];
   can::Received r;
   const auto count = options_.thread_allocation_count;

@@ -1,9 +1,11 @@
 #include "focrt/rt/process_setup.hpp"
 
 #include <gtest/gtest.h>
+
 #include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <thread>
 
 #include <cstdlib>
 #include <cstring>
@@ -128,6 +130,31 @@ TEST(ProcessSetup, LeaveRealtimeRestoresSchedOtherOnEveryCpu) {
     sched_getaffinity(0, sizeof(set), &set);
     const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     _exit(sched_getscheduler(0) == SCHED_OTHER && CPU_COUNT(&set) == cpus ? 0 : 12);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 10) GTEST_SKIP() << "this machine does not allow SCHED_FIFO for this user";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+TEST(ProcessSetup, AHelperThreadRisesOneFifoPriorityAboveItsLoopAndNotWithoutFifo) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (raise_thread_one_fifo_priority()) _exit(11);  // SCHED_OTHER: nothing to raise
+    const RtSetupReport r = setup_realtime(fifo_config(10));
+    if (!r.ok || !r.realtime) _exit(10);
+    int got = -1;
+    std::thread helper([&] {
+      if (!raise_thread_one_fifo_priority()) return;
+      sched_param p{};  // the kernel's view (see raise_thread_one_fifo_priority)
+      got = sched_getscheduler(0) == SCHED_FIFO && sched_getparam(0, &p) == 0 ? p.sched_priority : -1;
+    });
+    helper.join();
+    sched_param self{};
+    sched_getparam(0, &self);
+    if (self.sched_priority != 10) _exit(13);         // the loop thread stays where it was
+    _exit(got == 11 ? 0 : 20 + (got < 0 ? 0 : got));  // the helper rose by one
   }
   int status = 0;
   waitpid(pid, &status, 0);

@@ -49,6 +49,11 @@ bool non_rt_allowed_by_env();
 // process that could not become real-time has nothing to undo.
 void leave_realtime() noexcept;
 
+// For a helper thread of an RT loop (a bus receiver, the loop watchdog), called from that thread: one
+// SCHED_FIFO priority above the one it inherited at creation, so the loop it serves or watches cannot
+// starve it. A no-op without SCHED_FIFO or at the maximum priority; returns whether it raised.
+bool raise_thread_one_fifo_priority() noexcept;
+
 // Touches `bytes` of stack below the caller so the loop never page-faults on its stack.
 void prefault_stack(std::size_t bytes) noexcept;
 
