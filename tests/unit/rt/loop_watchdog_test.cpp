@@ -1,12 +1,13 @@
-// LoopWatchdog: a loop that keeps beating is never judged stuck; one that stops is, no sooner than the
-// stuck time and within one check period after it; and the real action (not the test hook) ends the process
-// with kExitLoopStuck and a message naming the process, even while another thread spins.
+// LoopWatchdog: a loop that keeps beating is never judged stuck, nor is one that is silent without
+// running (stopped, blocked); one that spins without beating is, once it has burnt the stuck time of CPU;
+// and the real action (not the test hook) ends the process with kExitLoopStuck and a message naming it.
 #include "focrt/rt/loop_watchdog.hpp"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <thread>
 
 #include "focrt/rt/clock.hpp"
@@ -34,27 +35,49 @@ TEST(LoopWatchdog, ABeatingLoopIsNeverStuck) {
   EXPECT_EQ(fired.load(), 0);
 }
 
-TEST(LoopWatchdog, ASilentLoopIsStuckAfterTheStuckTimeAndNotBefore) {
-  std::atomic<std::int64_t> fired_at{0}, stuck_for{0};
+TEST(LoopWatchdog, ASilentLoopThatDoesNotRunIsNotStuck) {
+  std::atomic<int> fired{0};
+  LoopWatchdogOptions o;
+  o.process = "test";
+  o.stuck_after_ns = 50'000'000;
+  o.check_period_ns = 5'000'000;
+  o.on_stuck = [&](std::int64_t) { ++fired; };
+  auto w = LoopWatchdog::start(o);
+  ASSERT_TRUE(w.ok());
+  (*w)->beat();
+  std::this_thread::sleep_for(400ms);  // eight stuck times of wall time, almost no CPU time
+  (*w)->stop();
+  EXPECT_EQ(fired.load(), 0);
+}
+
+TEST(LoopWatchdog, ASpinningLoopIsStuckOnceItHasBurntTheStuckTimeAndNotBefore) {
+  std::atomic<std::int64_t> spun{0};
+  std::atomic<bool> fired{false};
   LoopWatchdogOptions o;
   o.process = "test";
   o.stuck_after_ns = 100'000'000;
   o.check_period_ns = 5'000'000;
   o.on_stuck = [&](std::int64_t ns) {
-    stuck_for = ns;
-    fired_at = now_ns();
+    spun = ns;
+    fired = true;
   };
   auto w = LoopWatchdog::start(o);
   ASSERT_TRUE(w.ok());
   (*w)->beat();
-  const std::int64_t last_beat = now_ns();
-  const std::int64_t end = last_beat + 2'000'000'000;
-  while (fired_at.load() == 0 && now_ns() < end) std::this_thread::sleep_for(1ms);
-  ASSERT_NE(fired_at.load(), 0) << "never judged stuck";
-  EXPECT_GE(stuck_for.load(), o.stuck_after_ns);
-  EXPECT_GE(fired_at.load() - last_beat, o.stuck_after_ns);
-  // One check period late at most, plus scheduling slack of a loaded test machine.
-  EXPECT_LT(fired_at.load() - last_beat, o.stuck_after_ns + o.check_period_ns + 50'000'000);
+  timespec t0{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  const std::int64_t end = now_ns() + 5'000'000'000;
+  while (!fired.load() && now_ns() < end) {
+  }  // the stuck loop: spinning, never beating
+  timespec t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  const std::int64_t burnt = (t1.tv_sec - t0.tv_sec) * 1'000'000'000LL + (t1.tv_nsec - t0.tv_nsec);
+  ASSERT_TRUE(fired.load()) << "never judged stuck";
+  EXPECT_GE(spun.load(), o.stuck_after_ns);
+  EXPECT_GE(burnt, o.stuck_after_ns - o.check_period_ns);
+  // Noticed soon after the threshold: a check period, plus what the scheduler makes the (SCHED_OTHER, in
+  // this test) watchdog thread wait on a loaded machine while the spinner keeps its CPU.
+  EXPECT_LT(burnt, o.stuck_after_ns + 100'000'000);
 }
 
 TEST(LoopWatchdog, RejectsACheckPeriodLongerThanTheStuckTime) {
