@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -53,6 +54,40 @@ inline bool wait_no_roudi(std::chrono::seconds timeout = std::chrono::seconds(30
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   return true;
+}
+
+// The private RouDi and iceoryx runtime of a test process, shared by every test in it (a process registers
+// with iceoryx once). Stopped at exit after the runtime has deregistered: the atexit handler is installed
+// before the runtime exists, so it runs after the runtime's destructor (a RouDi that shuts down sends
+// SIGTERM to every process still registered with it). Needs FOCRT_CONFIG_DIR (config/roudi.toml).
+inline std::optional<focrt::ipc::RoudiProcess>& private_roudi() {
+  static std::optional<focrt::ipc::RoudiProcess> r;
+  return r;
+}
+inline std::string& private_runtime_name() {
+  static std::string name;
+  return name;
+}
+inline void stop_private_roudi() {
+  if (private_roudi()) (void)private_roudi()->stop();
+  const std::string sock = "/tmp/" + private_runtime_name();  // the runtime's socket and lock file
+  std::remove(sock.c_str());
+  std::remove((sock + ".lock").c_str());
+}
+// Starts them on the first call (runtime "<runtime_prefix>-<pid>"); "" on success, else what failed.
+inline std::string start_private_roudi(const std::string& runtime_prefix, const std::string& roudi_log = {}) {
+  if (private_roudi()) return {};
+  if (!wait_no_roudi()) return "another RouDi keeps running on this host";
+  focrt::ipc::RoudiProcess::Options o;
+  o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
+  if (!roudi_log.empty()) o.log_file = roudi_log;
+  auto r = focrt::ipc::RoudiProcess::start(o);
+  if (!r.ok()) return r.error();
+  private_roudi().emplace(std::move(*r));
+  private_runtime_name() = runtime_prefix + "-" + std::to_string(::getpid());
+  std::atexit(stop_private_roudi);
+  auto s = focrt::ipc::init_runtime(private_runtime_name());
+  return s.ok() ? std::string() : s.message();
 }
 
 // A temporary directory with a copy of a shipped deployment whose text is edited by `edit`.

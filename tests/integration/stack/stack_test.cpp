@@ -27,37 +27,13 @@ namespace {
 
 constexpr std::int64_t kPeriodNs = 1'000'000;  // every deployment here runs at 1 kHz
 
-// The private RouDi of a StackTest. It is stopped at exit, after the test's iceoryx runtime has
-// deregistered (a RouDi that shuts down sends SIGTERM to every process still registered with it); the
-// atexit handler is installed before the runtime exists, so it runs after the runtime's destructor.
-std::optional<focrt::ipc::RoudiProcess>& private_roudi() {
-  static std::optional<focrt::ipc::RoudiProcess> r;
-  return r;
-}
-void stop_private_roudi() {
-  if (private_roudi()) (void)private_roudi()->stop();
-  // The runtime's socket and lock file of this test process.
-  const std::string sock = "/tmp/focrt-stack-test-" + std::to_string(::getpid());
-  std::remove(sock.c_str());
-  std::remove((sock + ".lock").c_str());
-}
-
 class StackTest : public ::testing::Test {
  protected:
   void SetUp() override {
     // A process registers with iceoryx once: several tests in one run (or --gtest_repeat) share the RouDi
     // and the runtime of the first one.
-    if (!private_roudi()) {
-      ASSERT_TRUE(wait_no_roudi()) << "another RouDi keeps running on this host";
-      focrt::ipc::RoudiProcess::Options o;
-      o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
-      auto r = focrt::ipc::RoudiProcess::start(o);
-      ASSERT_TRUE(r.ok()) << r.error();
-      private_roudi().emplace(std::move(*r));
-      std::atexit(stop_private_roudi);
-      auto s = focrt::ipc::init_runtime("focrt-stack-test-" + std::to_string(::getpid()));
-      ASSERT_TRUE(s.ok()) << s.message();
-    }
+    const std::string error = start_private_roudi("focrt-stack-test");
+    ASSERT_TRUE(error.empty()) << error;
     log_dir_ = make_log_dir();
   }
   void TearDown() override {

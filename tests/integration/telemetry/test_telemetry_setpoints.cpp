@@ -98,19 +98,6 @@ double circle_max_error_m() {
   return 2.5 * worst + 1e-3;
 }
 
-// The private RouDi of this test process (as in tests/integration/stack/stack_test.cpp): stopped at exit,
-// after the test's iceoryx runtime has deregistered.
-std::optional<ipc::RoudiProcess>& private_roudi() {
-  static std::optional<ipc::RoudiProcess> r;
-  return r;
-}
-void stop_private_roudi() {
-  if (private_roudi()) (void)private_roudi()->stop();
-  const std::string sock = "/tmp/focrt-setpoint-test-" + std::to_string(::getpid());
-  std::remove(sock.c_str());
-  std::remove((sock + ".lock").c_str());
-}
-
 // sim_leg.yaml with telemetry on (domain kDomain, the shipped loopback Cyclone file), the setpoint input as
 // asked, a 50 ms heartbeat timeout (below), and — for the enabled runs — Cartesian damping raised from 8 to
 // 30 N·s/m so the joint-space hold (Dq = JᵀDJ) is about critically damped: a step to a limit must not
@@ -182,15 +169,8 @@ class SetpointWriter {
 class SetpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(wait_no_roudi()) << "another RouDi keeps running on this host";
-    ipc::RoudiProcess::Options o;
-    o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
-    auto r = ipc::RoudiProcess::start(o);
-    ASSERT_TRUE(r.ok()) << r.error();
-    private_roudi().emplace(std::move(*r));
-    std::atexit(stop_private_roudi);
-    auto s = ipc::init_runtime("focrt-setpoint-test-" + std::to_string(::getpid()));
-    ASSERT_TRUE(s.ok()) << s.message();
+    const std::string error = start_private_roudi("focrt-setpoint-test");
+    ASSERT_TRUE(error.empty()) << error;
     log_dir_ = make_log_dir();
     dir_ = log_dir_ + "/deployment";
     ::mkdir(dir_.c_str(), 0755);

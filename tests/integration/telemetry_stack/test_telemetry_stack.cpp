@@ -33,16 +33,6 @@ constexpr std::chrono::milliseconds kWindow{4000};  // one measurement window of
 const std::vector<std::string> kRtProcesses{"focrt-can-transport", "focrt-supervisor", "focrt-impedance",
                                             "focrt-motor-sim"};
 
-// ---- the private RouDi (one per test process; every TEST is its own process under ctest)
-std::optional<ipc::RoudiProcess>& roudi() {
-  static std::optional<ipc::RoudiProcess> r;
-  return r;
-}
-void stop_roudi_at_exit() {
-  // Runs after the iceoryx runtime of this process is gone (registered before the runtime existed).
-  if (roudi()) (void)roudi()->stop();
-}
-
 std::string slurp(const std::string& path) {
   return stack_test::read_file(path);
 }
@@ -458,15 +448,10 @@ std::string describe(const std::vector<Window>& ws) {
 class TelemetryStack : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(stack_test::wait_no_roudi()) << "another RouDi runs on this host";
     log_dir_ = stack_test::make_log_dir();
-    ipc::RoudiProcess::Options o;
-    o.config_file = FOCRT_CONFIG_DIR "/roudi.toml";
-    o.log_file = log_dir_ + "/roudi.log";
-    auto r = ipc::RoudiProcess::start(o);
-    ASSERT_TRUE(r.ok()) << r.error();
-    roudi().emplace(std::move(*r));
-    std::atexit(stop_roudi_at_exit);
+    const std::string error =
+        stack_test::start_private_roudi("focrt-telemetry-stack-test", log_dir_ + "/roudi.log");
+    ASSERT_TRUE(error.empty()) << error;
     // The observer must not miss samples on this loaded machine: SCHED_FIFO 10, below every RT process
     // (65..80) so it can never delay them; reset on fork, so the launcher and helpers run SCHED_OTHER.
     sched_param sp{};
@@ -474,8 +459,6 @@ class TelemetryStack : public ::testing::Test {
     if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &sp) != 0) {
       std::printf("[ info ] observer stays SCHED_OTHER (%s)\n", std::strerror(errno));
     }
-    auto s = ipc::init_runtime("focrt-telemetry-stack-test-" + std::to_string(::getpid()));
-    ASSERT_TRUE(s.ok()) << s.message();
     dep_.emplace("sim_quadruped.yaml", quad_for_test);
   }
   void TearDown() override {
