@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <ctime>
+#include <functional>
 #include <thread>
 
 #include "focrt/rt/clock.hpp"
@@ -17,13 +18,18 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(LoopWatchdog, ABeatingLoopIsNeverStuck) {
-  std::atomic<int> fired{0};
+LoopWatchdogOptions options(std::int64_t stuck_after_ns, std::function<void(std::int64_t)> on_stuck) {
   LoopWatchdogOptions o;
   o.process = "test";
-  o.stuck_after_ns = 200'000'000;
+  o.stuck_after_ns = stuck_after_ns;
   o.check_period_ns = 5'000'000;
-  o.on_stuck = [&](std::int64_t) { ++fired; };
+  o.on_stuck = std::move(on_stuck);
+  return o;
+}
+
+TEST(LoopWatchdog, ABeatingLoopIsNeverStuck) {
+  std::atomic<int> fired{0};
+  const LoopWatchdogOptions o = options(200'000'000, [&](std::int64_t) { ++fired; });
   auto w = LoopWatchdog::start(o);
   ASSERT_TRUE(w.ok()) << w.error();
   const std::int64_t end = now_ns() + 600'000'000;  // three stuck times
@@ -37,11 +43,7 @@ TEST(LoopWatchdog, ABeatingLoopIsNeverStuck) {
 
 TEST(LoopWatchdog, ASilentLoopThatDoesNotRunIsNotStuck) {
   std::atomic<int> fired{0};
-  LoopWatchdogOptions o;
-  o.process = "test";
-  o.stuck_after_ns = 50'000'000;
-  o.check_period_ns = 5'000'000;
-  o.on_stuck = [&](std::int64_t) { ++fired; };
+  const LoopWatchdogOptions o = options(50'000'000, [&](std::int64_t) { ++fired; });
   auto w = LoopWatchdog::start(o);
   ASSERT_TRUE(w.ok());
   (*w)->beat();
@@ -53,14 +55,10 @@ TEST(LoopWatchdog, ASilentLoopThatDoesNotRunIsNotStuck) {
 TEST(LoopWatchdog, ASpinningLoopIsStuckOnceItHasBurntTheStuckTimeAndNotBefore) {
   std::atomic<std::int64_t> spun{0};
   std::atomic<bool> fired{false};
-  LoopWatchdogOptions o;
-  o.process = "test";
-  o.stuck_after_ns = 100'000'000;
-  o.check_period_ns = 5'000'000;
-  o.on_stuck = [&](std::int64_t ns) {
+  const LoopWatchdogOptions o = options(100'000'000, [&](std::int64_t ns) {
     spun = ns;
     fired = true;
-  };
+  });
   auto w = LoopWatchdog::start(o);
   ASSERT_TRUE(w.ok());
   (*w)->beat();
