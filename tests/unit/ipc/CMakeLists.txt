@@ -1,2 +1,4 @@
 focrt_add_gtest(NAME test_ipc_config LABEL unit SOURCES roudi_config_test.cpp LIBS focrt::ipc)
 target_compile_definitions(test_ipc_config PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+focrt_add_gtest(NAME test_ipc_observer_ring LABEL unit SOURCES observer_ring_test.cpp
+                LIBS focrt::ipc focrt::alloc_guard)

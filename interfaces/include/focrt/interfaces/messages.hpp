@@ -62,6 +62,7 @@ struct MotorState {
 };
 
 struct MotorStates {
+  static constexpr std::uint32_t kObserverRingSlots = 256;  // observers read it (ipc/observer_ring.hpp)
   static constexpr std::uint32_t kVersion = 1;
   std::uint32_t version = kVersion;
   std::uint32_t motor_count = 0;     // valid entries in motors[0 .. motor_count)
@@ -93,6 +94,7 @@ struct JointCommand {
 };
 
 struct JointCommands {
+  static constexpr std::uint32_t kObserverRingSlots = 256;  // observers read it (ipc/observer_ring.hpp)
   static constexpr std::uint32_t kVersion = 1;
   std::uint32_t version = kVersion;
   std::uint32_t joint_count = 0;
@@ -122,6 +124,7 @@ struct MotorCommand {
 };
 
 struct MotorCommands {
+  static constexpr std::uint32_t kObserverRingSlots = 256;  // observers read it (ipc/observer_ring.hpp)
   static constexpr std::uint32_t kVersion = 1;
   std::uint32_t version = kVersion;
   std::uint32_t motor_count = 0;
@@ -196,6 +199,7 @@ struct SupervisorMotorStatus {
 };
 
 struct SupervisorStatus {
+  static constexpr std::uint32_t kObserverRingSlots = 64;  // observers read it (ipc/observer_ring.hpp)
   static constexpr std::uint32_t kVersion = 2;
   std::uint32_t version = kVersion;
   std::uint32_t motor_count = 0;
@@ -251,6 +255,7 @@ struct JointSetpoint {
 };
 
 struct JointSetpoints {
+  static constexpr std::uint32_t kObserverRingSlots = 64;  // observers read it (ipc/observer_ring.hpp)
   static constexpr std::uint32_t kVersion = 1;
   std::uint32_t version = kVersion;
   std::uint32_t joint_count = 0;            // valid entries in joints[0 .. joint_count)
@@ -280,6 +285,7 @@ struct LatencySummary {
 };
 
 struct LoopStats {
+  static constexpr std::uint32_t kObserverRingSlots = 8;  // observers read it (ipc/observer_ring.hpp)
   static constexpr std::uint32_t kVersion = 1;
   std::uint32_t version = kVersion;
   std::uint32_t pid = 0;

@@ -4,18 +4,25 @@
 // lose two ways: iceoryx's hasMissedData() (queue overflowed since the last check) and, exactly, gaps in the
 // messages' own sequence numbers. Waiter wraps an iceoryx WaitSet for rt::DataTriggeredLoop.
 //
+// Topics that observers watch (message types with kObserverRingSlots) are also mirrored, by the publisher,
+// into the topic's observer ring (observer_ring.hpp): observers read those instead of subscribing here, so
+// no observer ever holds a queue or a chunk of an RT process's port.
+//
 // Create everything during configure (creation allocates and talks to RouDi); publish / take / wait are RT:
-// no allocation, no locks beyond iceoryx's lock-free queues, no syscalls except the WaitSet's semaphore.
+// no allocation, no locks beyond iceoryx's lock-free queues, no syscalls except the WaitSet's semaphore
+// and the observer ring's futex wake.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 
 #include "focrt/interfaces/messages.hpp"
+#include "focrt/ipc/observer_ring.hpp"
 #include "focrt/rt/status.hpp"
 #include "iceoryx_posh/mepoo/chunk_settings.hpp"
 #include "iceoryx_posh/popo/publisher.hpp"
@@ -61,11 +68,19 @@ class Publisher {
     iox::popo::PublisherOptions o;
     o.historyCapacity = options.history_capacity;
     o.subscriberTooSlowPolicy = iox::popo::ConsumerTooSlowPolicy::DISCARD_OLDEST_DATA;
-    return Publisher(std::make_unique<iox::popo::Publisher<T>>(service_for<T>(robot, topic_suffix), o));
+    std::optional<RingWriter> ring;
+    if constexpr (ObservedMessage<T>) {
+      auto w = RingWriter::open(observer_ring_for<T>(robot, topic_suffix), ring_layout_for<T>());
+      if (!w) return rt::Result<Publisher>::failure(w.error());
+      ring.emplace(std::move(w.value()));
+    }
+    return Publisher(std::make_unique<iox::popo::Publisher<T>>(service_for<T>(robot, topic_suffix), o),
+                     std::move(ring));
   }
 
-  // RT: fills a loaned chunk in place with fill(T&) and publishes it (zero copy). The chunk starts
-  // value-initialised (T{}). Returns false, counted in loan_failures(), if no chunk was available.
+  // RT: fills a loaned chunk in place with fill(T&) and publishes it (zero copy), after copying it into the
+  // observer ring if T has one. The chunk starts value-initialised (T{}). Returns false, counted in
+  // loan_failures(), if no chunk was available (then the observers see nothing either).
   template <class Fill>
   bool publish_with(Fill&& fill) noexcept {
     auto loaned = port_->loan();
@@ -75,6 +90,7 @@ class Publisher {
     }
     auto& sample = loaned.value();
     fill(*sample.get());
+    if (ring_) ring_->write(sample.get(), sizeof(T));
     sample.publish();
     return true;
   }
@@ -88,8 +104,10 @@ class Publisher {
   std::uint64_t loan_failures() const { return loan_failures_; }
 
  private:
-  explicit Publisher(std::unique_ptr<iox::popo::Publisher<T>> port) : port_(std::move(port)) {}
+  Publisher(std::unique_ptr<iox::popo::Publisher<T>> port, std::optional<RingWriter> ring)
+      : port_(std::move(port)), ring_(std::move(ring)) {}
   std::unique_ptr<iox::popo::Publisher<T>> port_;
+  std::optional<RingWriter> ring_;
   std::uint64_t loan_failures_ = 0;
 };
 

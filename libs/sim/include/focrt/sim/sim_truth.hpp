@@ -20,6 +20,7 @@ struct SimJointTruth {
 };
 
 struct SimTruth {
+  static constexpr std::uint32_t kObserverRingSlots = 256;  // observers read it (ipc/observer_ring.hpp)
   static constexpr std::uint32_t kVersion = 1;
   std::uint32_t version = kVersion;
   std::uint32_t motor_count = 0;
