@@ -1,4 +1,4 @@
-// focrt-telemetry DEPLOYMENT.yaml | --deployment DEPLOYMENT.yaml  [--duration S] [--queue N] [--verbose]
+// focrt-telemetry DEPLOYMENT.yaml | --deployment DEPLOYMENT.yaml  [--duration S] [--verbose]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -10,7 +10,6 @@
 int main(int argc, char** argv) {
   focrt::telemetry_app::Options opt;
   std::string deployment;
-  unsigned queue = static_cast<unsigned>(opt.queue_capacity);
   focrt::robot::AppOptions cli(
       "focrt-telemetry",
       "  Bridges the robot's shared-memory topics to DDS (and, where the deployment enables it,\n"
@@ -18,15 +17,12 @@ int main(int argc, char** argv) {
   cli.accept_positional(&deployment, "DEPLOYMENT.yaml")
       .add_deployment(&deployment, false)
       .add_duration(&opt.duration_s)
-      .add_unsigned("--queue", "N", &queue,
-                    "samples queued per shared-memory topic (default 256, at most 256)", 1, 256)
       .add_verbose(&opt.verbose);
   if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
   if (deployment.empty()) {
     std::fprintf(stderr, "focrt-telemetry: a deployment is required\n%s", cli.usage().c_str());
     return 2;
   }
-  opt.queue_capacity = queue;
   auto d = focrt::config::load_deployment(deployment);
   if (!d) {
     std::fprintf(stderr, "%s\n", d.error().c_str());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/latency_histogram.hpp"
 #include "focrt/rt/process_table.hpp"
@@ -27,23 +28,9 @@ namespace ft = focrt::telemetry;
 
 constexpr const char* kProcess = "focrt-telemetry";
 
-template <class T>
-std::optional<ipc::Subscriber<T>> subscribe(const std::string& robot, std::uint64_t depth,
-                                            ipc::Waiter& waiter, std::string_view suffix = "") {
-  ipc::SubscriberOptions o;
-  o.queue_capacity = depth;
-  auto s = ipc::Subscriber<T>::create(robot, o, suffix);
-  if (!s) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, s.error().c_str());
-    return std::nullopt;
-  }
-  std::optional<ipc::Subscriber<T>> out(std::move(s.value()));
-  if (!waiter.attach(*out)) {
-    std::fprintf(stderr, "%s: cannot attach %s to the waitset\n", kProcess, fi::TopicName<T>::kValue);
-    return std::nullopt;
-  }
-  return out;
-}
+// Rings are looked for (writer started) and re-checked (writer restarted) this often: one stat or shm_open
+// per ring. A ring that appears is read from its start, and it holds 256 ms of MotorStates at 1 kHz.
+constexpr std::int64_t kRefreshPeriodNs = 50'000'000;
 
 void summary(const ft::BridgeCounters& c, std::uint64_t dropped) {
   auto line = [](const char* name, const ft::TopicCounters& t) {
@@ -59,7 +46,9 @@ void summary(const ft::BridgeCounters& c, std::uint64_t dropped) {
   line("supervisor_status", c.supervisor_status);
   line("loop_stats", c.loop_stats);
   line("faults", c.faults);
-  std::fprintf(stderr, "  shared-memory samples dropped (queue overflow): %" PRIu64 "\n", dropped);
+  std::fprintf(stderr,
+               "  shared-memory samples lost (overwritten in the observer rings before read): %" PRIu64 "\n",
+               dropped);
 }
 
 }  // namespace
@@ -74,31 +63,42 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
     std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
     return 1;
   }
-  if (auto st = ipc::init_runtime(std::string(kProcess) + "-" + d.robot); !st) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
-    return 1;
-  }
-  auto waiter_r = ipc::Waiter::create();
-  if (!waiter_r) return 1;
-  ipc::Waiter& waiter = waiter_r.value();
   const std::string& robot = d.robot;
-  auto ms = subscribe<fi::MotorStates>(robot, opt.queue_capacity, waiter);
-  auto mc = subscribe<fi::MotorCommands>(robot, opt.queue_capacity, waiter);
-  auto jc = subscribe<fi::JointCommands>(robot, opt.queue_capacity, waiter);
-  auto ss = subscribe<fi::SupervisorStatus>(robot, std::min<std::uint64_t>(opt.queue_capacity, 64), waiter);
-  if (!ms || !mc || !jc || !ss) return 1;
-  std::vector<ipc::Subscriber<fi::LoopStats>> ls;
+  // Observer rings, not iceoryx subscriptions: a reader holds nothing of the writer's, so this process can
+  // die at any instruction without touching an RT process (docs/telemetry.md, "Why observer rings").
+  // The latest supervisor status and loop statistics are read on attach (DDS keeps them transient-local).
+  ipc::ObserverReader<fi::MotorStates> ms(robot);
+  ipc::ObserverReader<fi::MotorCommands> mc(robot);
+  ipc::ObserverReader<fi::JointCommands> jc(robot);
+  ipc::ObserverReader<fi::SupervisorStatus> ss(robot, "", 1);
+  std::vector<ipc::ObserverReader<fi::LoopStats>> ls;
   for (const auto& p : rt::kProcessTable) {
     if (p.name == kProcess || p.name == "iox-roudi") continue;
-    auto s = subscribe<fi::LoopStats>(robot, 4, waiter, p.name);
-    if (!s) return 1;
-    ls.push_back(std::move(*s));
+    ls.emplace_back(robot, p.name, 1);
   }
+  std::vector<ipc::RingReader*> rings{&ms.ring(), &mc.ring(), &jc.ring(), &ss.ring()};
+  for (auto& r : ls) rings.push_back(&r.ring());
+  std::vector<std::string> reported;  // ring problems already logged (logged once each)
+  auto refresh_rings = [&] {
+    for (ipc::RingReader* r : rings) {
+      r->refresh();
+      const std::string& e = r->last_error();
+      if (!e.empty() && std::find(reported.begin(), reported.end(), e) == reported.end()) {
+        std::fprintf(stderr, "%s: warning: %s; not bridged until its writer matches\n", kProcess, e.c_str());
+        reported.push_back(e);
+      }
+    }
+  };
+  refresh_rings();
 
   // Setpoint input: only when the deployment enables it. Disabled means no DDS reader (the Bridge) and no
   // shared-memory publisher here, so nothing can reach the supervisor or the controller.
   std::optional<ipc::Publisher<fi::JointSetpoints>> sp_pub;
   if (d.telemetry.setpoints_enabled) {
+    if (auto st = ipc::init_runtime(std::string(kProcess) + "-" + d.robot); !st) {
+      std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
+      return 1;
+    }
     auto p = ipc::Publisher<fi::JointSetpoints>::create(robot);
     if (!p) {
       std::fprintf(stderr, "%s: %s\n", kProcess, p.error().c_str());
@@ -151,38 +151,50 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
   const std::int64_t start = ft::monotonic_now_ns();
   std::int64_t next_stats = start + 1'000'000'000;
   auto dropped = [&]() {
-    std::uint64_t n = ms->sequence_gaps() + mc->sequence_gaps() + jc->sequence_gaps() + ss->sequence_gaps();
-    for (auto& s : ls) n += s.sequence_gaps();
+    std::uint64_t n = 0;
+    for (const ipc::RingReader* r : rings) n += r->counters().lost;
     return n;
   };
+  std::int64_t next_refresh = start + kRefreshPeriodNs;
   auto& stop = rt::process_stop_flag();
   while (!stop.requested()) {
     const std::int64_t now = ft::monotonic_now_ns();
     if (opt.duration_s > 0.0 && static_cast<double>(now - start) * 1e-9 >= opt.duration_s) break;
-    (void)waiter.wait_for_ns(50'000'000);
+    // Setpoints arrive over DDS, which has no ring to wait on: with the input enabled, look at least every
+    // 10 ms (the supervisor's setpoint timeout is 0.2 s).
+    (void)ipc::RingReader::wait_any(rings, sp_pub ? 10'000'000 : 50'000'000);
     const std::int64_t t0 = ft::monotonic_now_ns();
+    if (t0 >= next_refresh) {
+      next_refresh = t0 + kRefreshPeriodNs;
+      refresh_rings();
+    }
     bool any = false;
-    while (ms->take_with([&](const fi::MotorStates& m) {
+    fi::MotorStates ms_in;
+    while (ms.take(ms_in)) {
       const std::int64_t t = ft::monotonic_now_ns();
-      wake.record(t - m.publish_time_ns);
-      bridge->on_motor_states(m, t);
-    })) {
+      wake.record(t - ms_in.publish_time_ns);
+      bridge->on_motor_states(ms_in, t);
       any = true;
     }
-    while (mc->take_with(
-        [&](const fi::MotorCommands& m) { bridge->on_motor_commands(m, ft::monotonic_now_ns()); })) {
+    fi::MotorCommands mc_in;
+    while (mc.take(mc_in)) {
+      bridge->on_motor_commands(mc_in, ft::monotonic_now_ns());
       any = true;
     }
-    while (jc->take_with(
-        [&](const fi::JointCommands& m) { bridge->on_joint_commands(m, ft::monotonic_now_ns()); })) {
+    fi::JointCommands jc_in;
+    while (jc.take(jc_in)) {
+      bridge->on_joint_commands(jc_in, ft::monotonic_now_ns());
       any = true;
     }
-    while (ss->take_with(
-        [&](const fi::SupervisorStatus& m) { bridge->on_supervisor_status(m, ft::monotonic_now_ns()); })) {
+    fi::SupervisorStatus ss_in;
+    while (ss.take(ss_in)) {
+      bridge->on_supervisor_status(ss_in, ft::monotonic_now_ns());
       any = true;
     }
-    for (auto& s : ls) {
-      while (s.take_with([&](const fi::LoopStats& m) { bridge->on_loop_stats(m, ft::monotonic_now_ns()); })) {
+    fi::LoopStats ls_in;
+    for (auto& r : ls) {
+      while (r.take(ls_in)) {
+        bridge->on_loop_stats(ls_in, ft::monotonic_now_ns());
         any = true;
       }
     }

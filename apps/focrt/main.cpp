@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "focrt/config/deployment.hpp"
+#include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/robot/launcher.hpp"
 #include "focrt/robot/stack_probe.hpp"
@@ -202,9 +203,8 @@ int cmd_launch(std::vector<std::string> args) {
     return 2;
   }
 
-  // 2. RouDi. Held by a function-local static that is constructed before the launcher's own iceoryx runtime
-  // (the --demo probe) and therefore destroyed after it: the runtime unregisters at exit while RouDi still
-  // runs, and only then is RouDi stopped (RouDi stopped first would wait for the registered launcher).
+  // 2. RouDi. Held by a function-local static so that an early return still stops it (at exit); the normal
+  // path stops it in step 5, after every process.
   struct RoudiHolder {
     std::optional<ipc::RoudiProcess> process;
     ~RoudiHolder() {
@@ -230,7 +230,9 @@ int cmd_launch(std::vector<std::string> args) {
     roudi.emplace(std::move(*r));
   }
 
-  // 3. The processes, in order.
+  // 3. The processes, in order. Observer rings left by SIGKILLed writers of an earlier run go first (a
+  // restarted writer would continue them; a fresh stack starts fresh ones).
+  ipc::remove_stale_observer_rings(d.robot);
   robot::ProcessGroup group;
   int status = 0;
   bool failed = false;
@@ -261,22 +263,15 @@ int cmd_launch(std::vector<std::string> args) {
                  d.telemetry.domain_id, po.deployment_path.c_str(), po.deployment_path.c_str());
   }
 
-  // 4. Watch.
+  // 4. Watch (from the observer rings: the probe holds no iceoryx port, so it needs no runtime).
   std::optional<robot::StackProbe> probe;
-  bool runtime_registered = false;
   if (!failed && demo) {
-    runtime_registered = true;
-    if (auto s = ipc::init_runtime("focrt-launch-" + d.robot + "-" + std::to_string(::getpid())); !s) {
-      std::fprintf(stderr, "focrt launch: %s\n", s.message().c_str());
+    auto p = robot::StackProbe::create(d);
+    if (!p) {
+      std::fprintf(stderr, "focrt launch: %s\n", p.error().c_str());
       failed = true;
     } else {
-      auto p = robot::StackProbe::create(d);
-      if (!p) {
-        std::fprintf(stderr, "focrt launch: %s\n", p.error().c_str());
-        failed = true;
-      } else {
-        probe.emplace(std::move(*p));
-      }
+      probe.emplace(std::move(*p));
     }
   }
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
@@ -335,8 +330,7 @@ int cmd_launch(std::vector<std::string> args) {
   if (probe) summary = probe->summary();
   probe.reset();
   const auto exits = read_exit_lines(log_dir, *plan);
-  // Without a runtime of our own RouDi can stop now; with one (probe), roudi_holder stops it after exit.
-  if (roudi && !runtime_registered) {
+  if (roudi) {
     if (auto s = roudi->stop(); !s)
       std::fprintf(stderr, "focrt launch: stopping RouDi: %s\n", s.message().c_str());
     roudi.reset();
@@ -418,10 +412,6 @@ int cmd_status(std::vector<std::string> args) {
     return 1;
   }
   if (auto s = rt::install_stop_signal_handlers(); !s) return 1;
-  if (auto s = ipc::init_runtime("focrt-status-" + std::to_string(::getpid())); !s) {
-    std::fprintf(stderr, "focrt status: %s\n", s.message().c_str());
-    return 1;
-  }
   auto p = robot::StackProbe::create(d);
   if (!p) {
     std::fprintf(stderr, "focrt status: %s\n", p.error().c_str());

@@ -353,7 +353,7 @@ std::uint64_t RingWriter::written() const noexcept {
 // RingReader
 
 RingReader::RingReader(std::string name, RingLayout layout, std::uint32_t backlog)
-    : name_(std::move(name)), layout_(std::move(layout)), backlog_(backlog) {
+    : name_(std::move(name)), layout_(std::move(layout)), backlog_(backlog), created_ns_(mono_ns()) {
   buffer_.resize(detail::words_for(layout_.payload_bytes));
 }
 RingReader::RingReader(RingReader&&) noexcept = default;
@@ -377,8 +377,10 @@ bool RingReader::attach(bool replacement) {
   error_.clear();
   const RingHeader& h = *map_->header();
   const std::uint64_t head = h.head.load(std::memory_order_acquire);
-  // A replacement ring holds only samples this reader has not seen: take all it still has.
-  const std::uint64_t back = replacement ? h.slot_count : std::min<std::uint64_t>(backlog_, h.slot_count);
+  // A ring created after this reader was (its writer started later), or replacing one it read, holds only
+  // samples this reader has not seen: take all it still has. Otherwise start at the backlog.
+  const bool all_new = replacement || h.created_ns >= created_ns_;
+  const std::uint64_t back = all_new ? h.slot_count : std::min<std::uint64_t>(backlog_, h.slot_count);
   cursor_ = head > back ? head - back : 0;
   if (replacement) ++counters_.reattached;
   return true;
@@ -506,7 +508,8 @@ int remove_stale_observer_rings(std::string_view robot) {
     if (fstat(fd, &st) == 0 && static_cast<std::size_t>(st.st_size) >= sizeof(RingHeader)) {
       void* base = mmap(nullptr, sizeof(RingHeader), PROT_READ, MAP_SHARED, fd, 0);
       if (base != MAP_FAILED) {
-        stale = !process_alive(static_cast<const RingHeader*>(base)->writer_pid.load(std::memory_order_acquire));
+        stale =
+            !process_alive(static_cast<const RingHeader*>(base)->writer_pid.load(std::memory_order_acquire));
         munmap(base, sizeof(RingHeader));
       }
     }

@@ -3,8 +3,7 @@
 #include <cmath>
 #include <optional>
 
-#include "focrt/ipc/channel.hpp"
-#include "focrt/ipc/runtime.hpp"
+#include "focrt/ipc/observer_ring.hpp"
 #include "focrt/robot/impedance.hpp"
 #include "focrt/robot/joint_map.hpp"
 #include "focrt/robot/leg.hpp"
@@ -14,15 +13,19 @@ namespace focrt::robot {
 
 namespace {
 constexpr std::size_t kRing = 4096;
-constexpr std::uint64_t kDeepQueue = 256;
+constexpr const char* kRtProcesses[] = {"focrt-can-transport", "focrt-supervisor", "focrt-impedance",
+                                        "focrt-motor-sim"};
 }  // namespace
 
 struct StackProbe::Impl {
+  explicit Impl(const config::Deployment& deployment) : d(deployment) {}
   config::Deployment d;
-  ipc::Subscriber<interfaces::MotorStates> states;
-  ipc::Subscriber<interfaces::MotorCommands> commands;
-  ipc::Subscriber<interfaces::SupervisorStatus> status;
-  std::vector<std::pair<std::string, ipc::Subscriber<interfaces::LoopStats>>> loop_stats;
+  // Observer rings (ipc/observer_ring.hpp): the probe reads them and holds nothing of the RT processes',
+  // so it cannot disturb them however it ends. They attach when their writers appear.
+  ipc::ObserverReader<interfaces::MotorStates> states{d.robot};
+  ipc::ObserverReader<interfaces::MotorCommands> commands{d.robot};
+  ipc::ObserverReader<interfaces::SupervisorStatus> status{d.robot, "", 1};
+  std::vector<ipc::ObserverReader<interfaces::LoopStats>> loop_stats;
   std::array<std::uint64_t, kRing> ring_seq{};
   std::array<std::int64_t, kRing> ring_pub{};
   std::array<std::uint8_t, kRing> ring_answered{};
@@ -40,51 +43,8 @@ struct StackProbe::Impl {
 };
 
 rt::Result<StackProbe> StackProbe::create(const config::Deployment& d) {
-  using R = rt::Result<StackProbe>;
-  ipc::SubscriberOptions deep;
-  deep.queue_capacity = kDeepQueue;
-  // A process that died (SIGKILL) may have died inside a publish, leaving its port locked: subscribing to
-  // its topics would then wedge RouDi (docs/host-stack.md, "Process death"). Its topics get a subscriber
-  // on a topic nobody publishes instead, which stays empty.
-  auto topic_of = [&](const char* process) -> std::string_view {
-    return ipc::runtime_died(std::string(process) + "-" + d.robot) ? "gone" : std::string_view();
-  };
-  auto s = ipc::Subscriber<interfaces::MotorStates>::create(d.robot, deep, topic_of("focrt-can-transport"));
-  if (!s) return R::failure(s.error());
-  auto c = ipc::Subscriber<interfaces::MotorCommands>::create(d.robot, deep, topic_of("focrt-supervisor"));
-  if (!c) return R::failure(c.error());
-  ipc::SubscriberOptions latest;
-  latest.queue_capacity = 4;
-  latest.history_request = 1;
-  auto st =
-      ipc::Subscriber<interfaces::SupervisorStatus>::create(d.robot, latest, topic_of("focrt-supervisor"));
-  if (!st) return R::failure(st.error());
-  auto impl = std::unique_ptr<Impl>(new Impl{d,
-                                             std::move(*s),
-                                             std::move(*c),
-                                             std::move(*st),
-                                             {},
-                                             {},
-                                             {},
-                                             {},
-                                             {},
-                                             0.0,
-                                             0,
-                                             0,
-                                             0,
-                                             false,
-                                             0,
-                                             0,
-                                             0.0,
-                                             {},
-                                             {},
-                                             false});
-  for (const auto& name : {"focrt-can-transport", "focrt-supervisor", "focrt-impedance", "focrt-motor-sim"}) {
-    const std::string topic = topic_of(name).empty() ? std::string(name) : std::string(name) + ".gone";
-    auto l = ipc::Subscriber<interfaces::LoopStats>::create(d.robot, latest, topic);
-    if (!l) return R::failure(l.error());
-    impl->loop_stats.emplace_back(name, std::move(*l));
-  }
+  auto impl = std::make_unique<Impl>(d);
+  for (const char* name : kRtProcesses) impl->loop_stats.emplace_back(d.robot, name, 1);
   for (const auto& m : d.motors)
     impl->maps.push_back(JointMap{static_cast<double>(m.direction), m.gear_ratio});
   impl->cartesian = d.controller.type == config::ControllerType::kCartesian && d.motors.size() == 2;
@@ -100,6 +60,10 @@ StackProbe::~StackProbe() = default;
 
 void StackProbe::poll() {
   Impl& p = *impl_;
+  p.states.refresh();
+  p.commands.refresh();
+  p.status.refresh();
+  for (auto& l : p.loop_stats) l.refresh();
   // Status first: whether the supervisor is running decides which commands are "vetted".
   if (p.status.take_latest(p.sum.supervisor) > 0) p.sum.have_supervisor = true;
   const bool running =
@@ -145,7 +109,7 @@ void StackProbe::poll() {
       }
     }
   }
-  p.sum.states_gaps = p.states.sequence_gaps();
+  p.sum.states_gaps = p.states.lost();
   interfaces::MotorCommands mc;
   while (p.commands.take(mc)) {
     if (!running) continue;
@@ -155,9 +119,9 @@ void StackProbe::poll() {
     ++p.sum.vetted;
     p.sum.e2e.record(mc.publish_time_ns - p.ring_pub[k]);
   }
-  for (auto& entry : p.loop_stats) {
+  for (auto& reader : p.loop_stats) {
     interfaces::LoopStats ls;
-    if (entry.second.take_latest(ls) == 0) continue;
+    if (reader.take_latest(ls) == 0) continue;
     bool replaced = false;
     for (auto& n : p.sum.loop_stats) {
       if (std::string(n.process.data()) == std::string(ls.process.data())) {

@@ -1,15 +1,14 @@
-// Shared-memory side of the telemetry process test: registers with RouDi, waits for a subscriber (the
-// telemetry process), then publishes COUNT 12-motor MotorStates at 1 kHz (seq 1..COUNT).
+// Shared-memory side of the telemetry process test: registers with RouDi, then publishes COUNT 12-motor
+// MotorStates at 1 kHz (seq 1..COUNT). The telemetry process, started first, reads them from the observer
+// ring, which it reads from its first sample because the ring appeared after the reader started.
 // Usage: shm_motor_states_publisher ROBOT COUNT
 #include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <thread>
 
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
@@ -37,12 +36,6 @@ int main(int argc, char** argv) {
   }
   auto pub = focrt::ipc::Publisher<fi::MotorStates>::create(robot);
   if (!pub) return 3;
-  for (int i = 0; i < 2000 && !pub->has_subscribers(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  if (!pub->has_subscribers()) {
-    std::fprintf(stderr, "no subscriber\n");
-    return 4;
-  }
   std::int64_t t = now_ns();
   int failures = 0;
   std::int64_t worst_publish_ns = 0;

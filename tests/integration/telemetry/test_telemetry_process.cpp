@@ -1,6 +1,7 @@
-// The real focrt-telemetry binary between iceoryx and DDS: a 1 kHz MotorStates stream published into shared
-// memory reaches a DDS subscriber in another process whole and in order, the process runs at the
-// process-table priority (below the RT processes), and SIGTERM ends it cleanly. Starts its own RouDi.
+// The real focrt-telemetry binary between shared memory and DDS: a 1 kHz MotorStates stream published into
+// shared memory (iceoryx and its observer ring) reaches a DDS subscriber in another process whole and in
+// order, the process runs at the process-table priority (below the RT processes), and SIGTERM ends it
+// cleanly. Starts its own RouDi.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -82,7 +83,9 @@ TEST(TelemetryProcess, BridgesAOneKilohertzShmStreamToADdsSubscriberWholeAndStop
 
   bridge.signal(SIGTERM);
   EXPECT_EQ(bridge.wait_exit(10.0), 0) << bridge.output();
-  EXPECT_NE(bridge.output().find("shared-memory samples dropped (queue overflow): 0"), std::string::npos)
+  EXPECT_NE(
+      bridge.output().find("shared-memory samples lost (overwritten in the observer rings before read): 0"),
+      std::string::npos)
       << bridge.output();
   std::remove(deployment.c_str());
   EXPECT_TRUE(roudi->stop());

@@ -116,6 +116,24 @@ TEST(ObserverRing, LateReaderStartsAtItsBacklog) {
   EXPECT_FALSE(fresh.take(&got, sizeof got));
 }
 
+TEST(ObserverRing, RingThatAppearsAfterTheReaderIsReadFromItsFirstSample) {
+  const std::string name = ring_name("appears");
+  RingReader r(name, layout(8), 0);
+  EXPECT_FALSE(r.refresh());
+  auto w = RingWriter::open(name, layout(8));
+  ASSERT_TRUE(w);
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    const Sample s = make(k);
+    w.value().write(&s, sizeof s);
+  }
+  ASSERT_TRUE(r.refresh());
+  Sample got{};
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    ASSERT_TRUE(r.take(&got, sizeof got));
+    EXPECT_EQ(got.words[0], k);
+  }
+}
+
 // The seqlock: a writer overwriting a 2-slot ring as fast as it can while a reader copies. Every sample
 // the reader accepts is whole; the rest are counted as lost, and taken + lost accounts for every write.
 TEST(ObserverRing, ReaderNeverAcceptsATornSample) {

@@ -79,8 +79,8 @@ class RingWriter {
 
 struct RingReaderCounters {
   std::uint64_t taken = 0;
-  std::uint64_t lost = 0;          // overwritten before this reader got to them (exact)
-  std::uint64_t reattached = 0;    // times the name pointed at a new segment (writer restarted cleanly)
+  std::uint64_t lost = 0;               // overwritten before this reader got to them (exact)
+  std::uint64_t reattached = 0;         // times the name pointed at a new segment (writer restarted cleanly)
   std::uint64_t layout_mismatches = 0;  // attach attempts refused: another type, version or size
 };
 
@@ -88,8 +88,9 @@ struct RingReaderCounters {
 // start before, after or between the writers' lives. Use from one thread.
 class RingReader {
  public:
-  // `backlog`: on first attach, start this many samples before the newest (0 = only new samples; 1 = also
-  // the newest one, for "latest state" topics).
+  // `backlog`: on first attach to a ring that already existed when the reader was made, start this many
+  // samples before the newest (0 = only new samples; 1 = also the newest one, for "latest state" topics).
+  // A ring created after the reader was made is read from its oldest sample: all of it is new.
   RingReader(std::string name, RingLayout layout, std::uint32_t backlog = 0);
   RingReader(RingReader&&) noexcept;
   RingReader& operator=(RingReader&&) noexcept;
@@ -124,6 +125,7 @@ class RingReader {
   std::string name_;
   RingLayout layout_;
   std::uint32_t backlog_ = 0;
+  std::int64_t created_ns_ = 0;  // CLOCK_MONOTONIC when this reader was made
   std::uint64_t cursor_ = 0;
   std::vector<std::uint64_t> buffer_;
   RingReaderCounters counters_;

@@ -1,6 +1,7 @@
 // StackProbe: watches a running stack from outside (the `focrt launch --demo` status line and summary, the
-// `./dev bench` stack figures, `focrt status`). It subscribes MotorStates, MotorCommands, SupervisorStatus
-// and every process's LoopStats with deep queues and, from the messages' own timestamps, measures
+// `./dev bench` stack figures, `focrt status`). It reads MotorStates, MotorCommands, SupervisorStatus and
+// every process's LoopStats from their observer rings (ipc/observer_ring.hpp: it holds nothing of the RT
+// processes', so it cannot disturb them however it ends) and, from the messages' own timestamps, measures
 //   end-to-end latency = MotorCommands.publish_time_ns − MotorStates.publish_time_ns of the states sample the
 //                        commands answer (source_seq), for vetted commands (supervisor running): the moment
 //                        the vetted command becomes visible to the transport, minus the moment the states
@@ -8,8 +9,8 @@
 //   cycle rate         = MotorStates samples per second;
 //   foot tracking      = |foot(q) − xref(sample_time)| for a Cartesian leg, after the start-up move and
 //                        kTrackingSettleS of settling (impedance.hpp: the reference is a function of time).
-// Needs the process's iceoryx runtime (ipc::init_runtime) first. poll() is cheap but not RT (it is called
-// from the launcher's 20 Hz loop); the queues hold 256 samples, so poll at least every 200 ms at 1 kHz.
+// Needs no iceoryx runtime. poll() is cheap but not RT (it is called from the launcher's 20 Hz loop); the
+// rings hold 256 samples, so poll at least every 200 ms at 1 kHz.
 #pragma once
 
 #include <array>
@@ -29,7 +30,7 @@ inline constexpr double kTrackingSettleS = 1.0;
 
 struct ProbeSummary {
   std::uint64_t states = 0;       // MotorStates samples seen
-  std::uint64_t states_gaps = 0;  // samples lost on the probe's queue (seq gaps)
+  std::uint64_t states_gaps = 0;  // samples overwritten in the ring before the probe read them
   std::uint64_t vetted = 0;       // vetted MotorCommands matched to their states
   double cycle_rate_hz = 0.0;     // over the whole run
   rt::LatencyHistogram e2e;       // end-to-end latency (see above)
