@@ -494,7 +494,7 @@ bool RingReader::wait_any(std::span<RingReader* const> readers, std::int64_t tim
 
 int remove_stale_observer_rings(std::string_view robot) {
   std::string prefix("focrt-obs-");
-  prefix.append(robot).append("-");
+  if (!robot.empty()) prefix.append(robot).append("-");
   DIR* dir = opendir("/dev/shm");
   if (dir == nullptr) return 0;
   int removed = 0;

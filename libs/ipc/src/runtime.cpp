@@ -54,13 +54,6 @@ bool roudi_running() noexcept {
   return socket_answers(kRoudiSocketPath);
 }
 
-bool runtime_died(const std::string& app_name) noexcept {
-  if (app_name.empty() || app_name.find('/') != std::string::npos) return false;
-  const std::string path = "/tmp/" + app_name;
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISSOCK(st.st_mode) && !socket_answers(path);
-}
-
 std::string roudi_not_running_message() {
   return "RouDi (iceoryx daemon) is not running: start it with 'iox-roudi -c config/roudi.toml' or run the "
          "whole stack with 'focrt launch <deployment.yaml>'";

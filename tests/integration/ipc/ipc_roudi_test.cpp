@@ -91,6 +91,7 @@ std::string log_path(const char* what) {
 class IpcRoudi : public ::testing::Test {
  protected:
   void TearDown() override {
+    focrt::ipc::remove_stale_observer_rings();  // rings of the peers this test killed
     if (HasFailure()) return;
     for (const char* w : {"xproc", "wake", "drops", "drops2", "loop", "victim", "next"})
       std::filesystem::remove(log_path(w));

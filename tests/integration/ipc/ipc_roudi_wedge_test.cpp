@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
 #include "test_support.hpp"
@@ -89,6 +90,7 @@ TEST(IpcRoudiWedge, FocrtsRoudiKeepsServingAfterPublishersDieInsideAPublish) {
   EXPECT_TRUE(new_processes_connect("fresh2")) << test::read_file(log_path("rx"));
   EXPECT_EQ(watch(w, 200), "");
   (void)roudi->stop();
+  focrt::ipc::remove_stale_observer_rings();  // rings of the killed storm publishers
 }
 
 TEST(IpcRoudiWedge, MonitoringRoudiWedgesOnRemovingSuchAPublisherAndTheWatchdogSaysSo) {
@@ -109,6 +111,7 @@ TEST(IpcRoudiWedge, MonitoringRoudiWedgesOnRemovingSuchAPublisherAndTheWatchdogS
   // The wedge is real: a process that registers now does not get through.
   EXPECT_FALSE(new_processes_connect("late", std::chrono::seconds(3)));
   (void)roudi->stop(std::chrono::milliseconds(1000));  // SIGTERM does not end a wedged RouDi: SIGKILL
+  focrt::ipc::remove_stale_observer_rings();  // rings of the killed storm publishers
   EXPECT_FALSE(roudi_running());
 }
 
@@ -131,6 +134,7 @@ TEST(IpcRoudiWedge, NewSubscriberOnADeadPublishersTopicWedgesRoudiAndTheWatchdog
   ASSERT_NE(finding, "") << "no victim died holding its port's lock: raise kMaxVictimsUntilWedge";
   EXPECT_NE(finding.find("wedged"), std::string::npos) << finding;
   (void)roudi->stop(std::chrono::milliseconds(1000));
+  focrt::ipc::remove_stale_observer_rings();  // rings of the killed storm publishers
   EXPECT_FALSE(roudi_running());
 }
 

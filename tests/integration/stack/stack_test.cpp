@@ -38,6 +38,7 @@ class StackTest : public ::testing::Test {
   }
   void TearDown() override {
     launch_.reset();
+    focrt::ipc::remove_stale_observer_rings();  // rings of the processes a test SIGKILLed
     std::system(("rm -rf '" + log_dir_ + "'").c_str());
   }
 
@@ -339,7 +340,7 @@ TEST_F(StackTest, MotorReportingAFaultPutsTheSupervisorInSafeNamingMotorAndCode)
   EXPECT_EQ(s.fault_code, 38);
 }
 
-// `focrt status` as a separate, newly registering process: its first output lines.
+// `focrt status` as a separate process (it reads the observer rings, no RouDi involved): its first lines.
 std::string focrt_status(const std::string& deployment, const std::string& log) {
   focrt::robot::ProcessGroup g;
   if (!g.start({"focrt", FOCRT_CLI, {"status", "--deployment", deployment}, log, {}}).ok()) return {};
@@ -347,17 +348,32 @@ std::string focrt_status(const std::string& deployment, const std::string& log) 
   return read_file(log);
 }
 
+// A new process that registers with RouDi and subscribes to MotorStates (focrt_ipc_peer receive): its exit
+// status, 0 once 200 samples arrived; -1 if it did not end within 10 s (RouDi not serving).
+int new_iceoryx_subscriber(const std::string& log) {
+  focrt::robot::ProcessGroup g;
+  if (!g.start({"peer", FOCRT_IPC_PEER, {"receive", "leg", "200"}, log, {}}).ok()) return -2;
+  std::vector<focrt::robot::ProcessGroup::Exit> exits;
+  poll_until([&] { return !(exits = g.reap()).empty(); }, 10s);
+  if (exits.empty()) return -1;
+  return WIFEXITED(exits[0].wait_status) ? WEXITSTATUS(exits[0].wait_status) : -3;
+}
+
 // SIGKILL of one stack process while it publishes at 1 kHz (iceoryx issue 2193, docs/host-stack.md "Process
 // death"). A process killed inside a publish leaves its port's shared-memory mutex locked for ever; RouDi
 // blocks on it for good when it removes the dead process (its monitoring, 1.5 s after the death) or when a
 // subscriber of that port comes or goes, and from then on nothing can register or connect. What must hold:
 // the survivors keep their loops and keep publishing (an observer subscribed before the kill keeps receiving
-// the survivors' topics), and a process that registers anew (`focrt status`) before and well after those
-// 1.5 s sees the stack; RouDi's service threads never stay blocked (ipc::RoudiWatchdog, sampled throughout).
+// the survivors' topics), `focrt status` before and well after those 1.5 s sees the stack, a process that
+// registers anew and subscribes to the transport's MotorStates then receives them (when the transport is
+// not the victim: a new subscriber of a dead publisher's topic is the wedge of docs/host-stack.md, which
+// observers avoid by reading observer rings), and RouDi's service threads never stay blocked
+// (ipc::RoudiWatchdog, sampled throughout).
 struct AfterKill {
-  std::string status_500ms, status_2500ms;  // `focrt status` output at those times after the kill
-  std::uint64_t observed_states = 0;        // MotorStates the pre-kill observer took in the last 500 ms
-  std::string roudi_wedged;                 // the watchdog's finding ("" = RouDi served throughout)
+  std::string status_500ms, status_2500ms;          // `focrt status` output at those times after the kill
+  int subscriber_500ms = 0, subscriber_2500ms = 0;  // new_iceoryx_subscriber() exit status then
+  std::uint64_t observed_states = 0;  // MotorStates the pre-kill observer took in the last 500 ms
+  std::string roudi_wedged;           // the watchdog's finding ("" = RouDi served throughout)
 };
 
 class StackSigkillTest : public StackTest {
@@ -380,10 +396,13 @@ class StackSigkillTest : public StackTest {
         std::this_thread::sleep_for(20ms);
       }
     };
+    const bool states_alive = victim != "focrt-can-transport";
     wait_until(500ms);
     r.status_500ms = focrt_status(dep.path, log_dir_ + "/status1.log");
+    if (states_alive) r.subscriber_500ms = new_iceoryx_subscriber(log_dir_ + "/peer1.log");
     wait_until(2500ms);  // past the 1.5 s after which a monitoring RouDi removes the dead process
     r.status_2500ms = focrt_status(dep.path, log_dir_ + "/status2.log");
+    if (states_alive) r.subscriber_2500ms = new_iceoryx_subscriber(log_dir_ + "/peer2.log");
     fi::MotorStates m;
     while (states->take(m)) {
     }
@@ -419,6 +438,8 @@ TEST_F(StackSigkillTest, ControllerKilledWhilePublishingLeavesTheStackServingObs
     EXPECT_NE(out.find("supervisor: safe"), std::string::npos) << out;
   }
   EXPECT_GT(r.observed_states, 400u);  // 1 kHz for 500 ms, to the observer subscribed before the kill
+  EXPECT_EQ(r.subscriber_500ms, 0);    // a new process registers, subscribes and receives
+  EXPECT_EQ(r.subscriber_2500ms, 0);
 }
 
 TEST_F(StackSigkillTest, SupervisorKilledWhilePublishingLeavesTheStackServingObservers) {
@@ -431,6 +452,8 @@ TEST_F(StackSigkillTest, SupervisorKilledWhilePublishingLeavesTheStackServingObs
     EXPECT_NE(out.find("mode 11"), std::string::npos) << out;
   }
   EXPECT_GT(r.observed_states, 400u);
+  EXPECT_EQ(r.subscriber_500ms, 0);
+  EXPECT_EQ(r.subscriber_2500ms, 0);
 }
 
 TEST_F(StackSigkillTest, TransportKilledWhilePublishingLeavesTheStackServingObservers) {
@@ -483,6 +506,7 @@ TEST(StackWedge, LauncherStopsTheStackAndExitsFourWhenRoudiWedges) {
   EXPECT_EQ(l.stderr_text().find("killed by signal"), std::string::npos) << l.stderr_text();
   EXPECT_NE(l.log("focrt-can-transport").find("stopped 2/2 motors"), std::string::npos)
       << l.log("focrt-can-transport");
+  focrt::ipc::remove_stale_observer_rings();  // rings of the killed storm publishers
   std::system(("rm -rf '" + logs + "'").c_str());
 }
 

@@ -490,6 +490,28 @@ class TelemetryStack : public ::testing::Test {
     return out;
   }
 
+  // The window judgement is statistical: on this VM an undisturbed window judged the same way fails it
+  // about one run in 25 (a null control: base | nothing | base; docs/telemetry.md), nearly always through a
+  // burst of the simulator's overruns. A failing verdict is therefore measured once more on a fresh stack:
+  // a real cost of the disturbance fails both experiments, the machine's noise rarely twice. The hard
+  // checks inside an experiment (no MotorStates seq gap, supervisor running, processes alive) fail the test
+  // at once and are never repeated.
+  template <class Experiment>
+  void judge_with_one_repeat(Experiment&& experiment) {
+    Verdict v;
+    experiment(v);
+    if (!HasFailure() && !v.failures.empty()) {
+      std::printf("[ info ] the first experiment's verdict failed (above):");
+      for (const auto& f : v.failures) std::printf(" [%s]", f.c_str());
+      std::printf("\n%s[ info ] repeating the experiment once on a fresh stack\n", logs().c_str());
+      launch_.reset();
+      v = Verdict{};
+      experiment(v);
+    }
+    for (const auto& f : v.failures) ADD_FAILURE() << f;
+    if (!v.failures.empty()) std::printf("%s", logs().c_str());
+  }
+
   std::string log_dir_;
   std::optional<stack_test::TempDeployment> dep_;
   std::optional<stack_test::Launch> launch_;
@@ -576,173 +598,246 @@ TEST_F(TelemetryStack, ReliableSubscriberReceivesEveryMotorStateOfATenSecondRunI
 //   dds-stall   that subscriber SIGSTOPped (keeps its connection, never reads or acknowledges) and a second
 //               reliable subscriber that never takes a sample;
 //   base-2      the first subscriber continued, the second gone (after 0.5 s not counted);
-//   shm-stall   focrt-telemetry itself SIGSTOPped (a shared-memory subscriber that stops reading: its queues
-//               fill) plus this test's own MotorStates and MotorCommands subscribers, never taken;
+//   shm-stall   focrt-telemetry itself SIGSTOPped (a shared-memory reader that stops reading: its observer
+//               rings overwrite what it does not read) plus this test's own iceoryx MotorStates and
+//               MotorCommands subscribers, never taken (their queues fill);
 //   base-3      focrt-telemetry continued (after 0.5 s not counted).
 // In each disturbed window the RT processes' overruns and p99s must stay in the baselines' band (judge())
 // and the transport must publish every cycle (the test's MotorStates subscriber sees no seq gap).
 TEST_F(TelemetryStack, SubscribersThatStopReadingCostTheRtLoopsNoOverrunsAndNoLatency) {
-  Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "120"}, log_dir_);
-  ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
-  Observer obs("quad");
-  ASSERT_TRUE(obs.ok());
-  launch_running();
-  ASSERT_TRUE(reader.wait_for("FIRST ", 15s)) << reader.output() << logs();
-  obs.observe("settle", 1000ms);
-  const Window base1 = obs.observe("base-1", kWindow);
+  judge_with_one_repeat([&](Verdict& v) {
+    Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "120"}, log_dir_);
+    ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
+    Observer obs("quad");
+    ASSERT_TRUE(obs.ok());
+    launch_running();
+    ASSERT_TRUE(reader.wait_for("FIRST ", 15s)) << reader.output() << logs();
+    obs.observe("settle", 1000ms);
+    const Window base1 = obs.observe("base-1", kWindow);
 
-  ASSERT_EQ(::kill(reader.pid(), SIGSTOP), 0);
-  std::optional<Helper> idle;
-  idle.emplace("idle", std::vector<std::string>{"idle", std::to_string(kDomain), "quad", "120"}, log_dir_);
-  ASSERT_TRUE(idle->ok());
-  const Window dds = obs.observe("dds-stall", kWindow);
-  EXPECT_NE(idle->output().find("MATCHED"), std::string::npos)
-      << "the never-reading subscriber never matched";
-  ASSERT_EQ(::kill(reader.pid(), SIGCONT), 0);
-  idle.reset();
-  obs.observe("resume", 500ms);
-  const Window base2 = obs.observe("base-2", kWindow);
+    ASSERT_EQ(::kill(reader.pid(), SIGSTOP), 0);
+    std::optional<Helper> idle;
+    idle.emplace("idle", std::vector<std::string>{"idle", std::to_string(kDomain), "quad", "120"}, log_dir_);
+    ASSERT_TRUE(idle->ok());
+    const Window dds = obs.observe("dds-stall", kWindow);
+    EXPECT_NE(idle->output().find("MATCHED"), std::string::npos)
+        << "the never-reading subscriber never matched";
+    ASSERT_EQ(::kill(reader.pid(), SIGCONT), 0);
+    idle.reset();
+    obs.observe("resume", 500ms);
+    const Window base2 = obs.observe("base-2", kWindow);
 
-  const pid_t telemetry = launch_->pids().at("focrt-telemetry");
-  ASSERT_EQ(::kill(telemetry, SIGSTOP), 0);
-  std::optional<ipc::Subscriber<fi::MotorStates>> stuck_states;
-  std::optional<ipc::Subscriber<fi::MotorCommands>> stuck_commands;
-  {
-    auto a = ipc::Subscriber<fi::MotorStates>::create("quad", {256, 0});
-    auto b = ipc::Subscriber<fi::MotorCommands>::create("quad", {256, 0});
-    ASSERT_TRUE(a.ok() && b.ok());
-    stuck_states.emplace(std::move(*a));
-    stuck_commands.emplace(std::move(*b));
-  }
-  const Window shm = obs.observe("shm-stall", kWindow);
-  ASSERT_EQ(::kill(telemetry, SIGCONT), 0);
-  stuck_states.reset();
-  stuck_commands.reset();
-  obs.observe("resume", 500ms);
-  const Window base3 = obs.observe("base-3", kWindow);
-  // Not part of the claim, but worth knowing: a paused process misses RouDi's keep-alive and may be
-  // declared dead (RouDi then releases its ports); what it does when continued is printed, not judged.
-  if (stack_test::process_gone(telemetry)) {
-    std::printf("[ info ] focrt-telemetry ended after its %lld ms pause:\n%s--- focrt-telemetry.log\n%s",
-                static_cast<long long>(kWindow.count()), launch_->stderr_text().c_str(),
-                launch_->log("focrt-telemetry").c_str());
-  }
+    const pid_t telemetry = launch_->pids().at("focrt-telemetry");
+    ASSERT_EQ(::kill(telemetry, SIGSTOP), 0);
+    std::optional<ipc::Subscriber<fi::MotorStates>> stuck_states;
+    std::optional<ipc::Subscriber<fi::MotorCommands>> stuck_commands;
+    {
+      auto a = ipc::Subscriber<fi::MotorStates>::create("quad", {256, 0});
+      auto b = ipc::Subscriber<fi::MotorCommands>::create("quad", {256, 0});
+      ASSERT_TRUE(a.ok() && b.ok());
+      stuck_states.emplace(std::move(*a));
+      stuck_commands.emplace(std::move(*b));
+    }
+    const Window shm = obs.observe("shm-stall", kWindow);
+    ASSERT_EQ(::kill(telemetry, SIGCONT), 0);
+    stuck_states.reset();
+    stuck_commands.reset();
+    obs.observe("resume", 500ms);
+    const Window base3 = obs.observe("base-3", kWindow);
+    // Not part of the claim, but worth knowing: a paused process misses RouDi's keep-alive and may be
+    // declared dead (RouDi then releases its ports); what it does when continued is printed, not judged.
+    if (stack_test::process_gone(telemetry)) {
+      std::printf("[ info ] focrt-telemetry ended after its %lld ms pause:\n%s--- focrt-telemetry.log\n%s",
+                  static_cast<long long>(kWindow.count()), launch_->stderr_text().c_str(),
+                  launch_->log("focrt-telemetry").c_str());
+    }
 
-  const std::int64_t phase = grid_phase_ns(obs.states(), base1.begin_ns, base1.end_ns);
-  Verdict v;
-  judge(figures(obs, {base1, base2}, phase), figures(obs, {dds}, phase), dds.name, v);
-  judge(figures(obs, {base2, base3}, phase), figures(obs, {shm}, phase), shm.name, v);
-  const std::string windows_text = describe({base1, dds, base2, shm, base3});
-  std::printf("%s", v.table.c_str());
-  EXPECT_EQ(obs.state_gaps(), 0u) << "MotorStates seqs missing (besides the observer's own overflowed gaps: "
-                                  << obs.overflows() << ")";
-  for (const auto& f : v.failures) ADD_FAILURE() << f;
-  expect_still_running(obs, windows_text);
-  if (!v.failures.empty()) std::printf("%s", logs().c_str());
+    const std::int64_t phase = grid_phase_ns(obs.states(), base1.begin_ns, base1.end_ns);
+    judge(figures(obs, {base1, base2}, phase), figures(obs, {dds}, phase), dds.name, v);
+    judge(figures(obs, {base2, base3}, phase), figures(obs, {shm}, phase), shm.name, v);
+    const std::string windows_text = describe({base1, dds, base2, shm, base3});
+    std::printf("%s", v.table.c_str());
+    EXPECT_EQ(obs.state_gaps(), 0u)
+        << "MotorStates seqs missing (besides the observer's own overflowed gaps: " << obs.overflows() << ")";
+    expect_still_running(obs, windows_text);
+  });
 }
 
 // Must show 4, the second half: SIGKILL of focrt-telemetry while it bridges. base-1 (telemetry running),
-// the kill, a window from the kill, and base-2 (the stack without telemetry; focrt's RouDi runs with
-// process monitoring off, so the dead process's queues stay connected and fill); the window is judged
-// against both baselines. Then the iceoryx side of the kill: the subscribers that existed before the kill
-// go on receiving, and subscribers created after it receive MotorStates and SupervisorStatus. Known
-// residual hazard (docs/host-runtime.md, "loop"): a kill that lands inside one of telemetry's take() calls
-// leaks an index of its queue and the transport's next publish into it livelocks; the transport's
-// LoopWatchdog then ends it (exit 70) and this test fails, as it should: the requirement is not met then.
+// the kill, a window from the kill, and base-2 (the stack without telemetry); the window is judged against
+// both baselines. focrt-telemetry reads the observer rings and holds no iceoryx port of an RT process, so
+// nothing of it is left for a publisher to deliver to. Then the iceoryx side: the subscribers that existed
+// before the kill go on receiving, and subscribers created after it receive MotorStates and
+// SupervisorStatus. (Before the observer rings, one kill in 26 landed inside an iceoryx take() of the
+// bridge and livelocked the transport's next publish; docs/telemetry.md, "Why observer rings".)
 TEST_F(TelemetryStack, KillingTheTelemetryProcessCostsTheRtLoopsNoOverrunsAndNoLatency) {
-  Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "120"}, log_dir_);
-  ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
-  Observer obs("quad");
-  ASSERT_TRUE(obs.ok());
-  launch_running();
-  ASSERT_TRUE(reader.wait_for("FIRST ", 15s)) << reader.output() << logs();
-  obs.observe("settle", 1000ms);
-  const Window base1 = obs.observe("base-1", kWindow);
-  const pid_t telemetry = launch_->pids().at("focrt-telemetry");
-  const std::int64_t kill_ns = focrt::rt::now_ns();
-  ASSERT_EQ(::kill(telemetry, SIGKILL), 0);
-  const Window killed = obs.observe("killed", kWindow);
-  EXPECT_TRUE(stack_test::process_gone(telemetry));
-  const Window base2 = obs.observe("base-2", kWindow);
+  judge_with_one_repeat([&](Verdict& v) {
+    Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "120"}, log_dir_);
+    ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
+    Observer obs("quad");
+    ASSERT_TRUE(obs.ok());
+    launch_running();
+    ASSERT_TRUE(reader.wait_for("FIRST ", 15s)) << reader.output() << logs();
+    obs.observe("settle", 1000ms);
+    const Window base1 = obs.observe("base-1", kWindow);
+    const pid_t telemetry = launch_->pids().at("focrt-telemetry");
+    const std::int64_t kill_ns = focrt::rt::now_ns();
+    ASSERT_EQ(::kill(telemetry, SIGKILL), 0);
+    const Window killed = obs.observe("killed", kWindow);
+    EXPECT_TRUE(stack_test::process_gone(telemetry));
+    const Window base2 = obs.observe("base-2", kWindow);
 
-  const std::int64_t phase = grid_phase_ns(obs.states(), base1.begin_ns, base1.end_ns);
-  Verdict v;
-  judge(figures(obs, {base1, base2}, phase), figures(obs, {killed}, phase), killed.name, v);
-  const std::string windows_text = describe({base1, killed, base2});
-  {  // For the record, not judged: when, after the kill, the slowest states -> command answers came, and
-     // what RouDi said (it removes a process that stopped sending keep-alives).
-    std::vector<std::pair<std::int64_t, std::int64_t>> slow;  // (latency, time after the kill)
-    for (const auto& c : obs.commands()) {
-      if (c.publish_ns >= killed.begin_ns && c.publish_ns < killed.end_ns) {
-        slow.emplace_back(c.publish_ns - c.states_publish_ns, c.publish_ns - kill_ns);
+    const std::int64_t phase = grid_phase_ns(obs.states(), base1.begin_ns, base1.end_ns);
+    judge(figures(obs, {base1, base2}, phase), figures(obs, {killed}, phase), killed.name, v);
+    const std::string windows_text = describe({base1, killed, base2});
+    {  // For the record, not judged: when, after the kill, the slowest states -> command answers came, and
+       // what RouDi said (it removes a process that stopped sending keep-alives).
+      std::vector<std::pair<std::int64_t, std::int64_t>> slow;  // (latency, time after the kill)
+      for (const auto& c : obs.commands()) {
+        if (c.publish_ns >= killed.begin_ns && c.publish_ns < killed.end_ns) {
+          slow.emplace_back(c.publish_ns - c.states_publish_ns, c.publish_ns - kill_ns);
+        }
       }
-    }
-    std::sort(slow.rbegin(), slow.rend());
-    std::printf("[ info ] slowest states->command after the kill (us @ ms after it):");
-    for (std::size_t i = 0; i < std::min<std::size_t>(slow.size(), 12); ++i) {
-      std::printf(" %.0f@%.0f", static_cast<double>(slow[i].first) * 1e-3,
-                  static_cast<double>(slow[i].second) * 1e-6);
-    }
-    std::printf("\n[ info ] RouDi: %s\n", slurp(log_dir_ + "/roudi.log").c_str());
-  }
-  {  // For the record, not judged: the RT side with telemetry alive (base-1) and gone (base-2).
-    const Figures alive = figures(obs, {base1}, phase), gone = figures(obs, {base2}, phase);
-    std::printf("[ info ] p99 with telemetry alive / gone:");
-    for (const auto& p : kRtProcesses) {
-      if (alive.loops.count(p) && gone.loops.count(p)) {
-        std::printf(" %s cycle %.0f/%.0f us;", p.c_str(),
-                    static_cast<double>(alive.loops.at(p).cycle_p99_ns) * 1e-3,
-                    static_cast<double>(gone.loops.at(p).cycle_p99_ns) * 1e-3);
+      std::sort(slow.rbegin(), slow.rend());
+      std::printf("[ info ] slowest states->command after the kill (us @ ms after it):");
+      for (std::size_t i = 0; i < std::min<std::size_t>(slow.size(), 12); ++i) {
+        std::printf(" %.0f@%.0f", static_cast<double>(slow[i].first) * 1e-3,
+                    static_cast<double>(slow[i].second) * 1e-6);
       }
+      std::printf("\n[ info ] RouDi: %s\n", slurp(log_dir_ + "/roudi.log").c_str());
     }
-    std::printf(" wake lateness %.0f/%.0f us; states->command %.0f/%.0f us\n",
-                static_cast<double>(alive.lateness_p99_ns) * 1e-3,
-                static_cast<double>(gone.lateness_p99_ns) * 1e-3,
-                static_cast<double>(alive.e2e_p99_ns) * 1e-3, static_cast<double>(gone.e2e_p99_ns) * 1e-3);
-  }
-  std::printf("%s", v.table.c_str());
-  EXPECT_EQ(obs.state_gaps(), 0u) << "MotorStates seqs missing (besides the observer's own overflowed gaps: "
-                                  << obs.overflows() << ")";
-  for (const auto& f : v.failures) ADD_FAILURE() << f;
-  expect_still_running(obs, windows_text);
+    {  // For the record, not judged: the RT side with telemetry alive (base-1) and gone (base-2).
+      const Figures alive = figures(obs, {base1}, phase), gone = figures(obs, {base2}, phase);
+      std::printf("[ info ] p99 with telemetry alive / gone:");
+      for (const auto& p : kRtProcesses) {
+        if (alive.loops.count(p) && gone.loops.count(p)) {
+          std::printf(" %s cycle %.0f/%.0f us;", p.c_str(),
+                      static_cast<double>(alive.loops.at(p).cycle_p99_ns) * 1e-3,
+                      static_cast<double>(gone.loops.at(p).cycle_p99_ns) * 1e-3);
+        }
+      }
+      std::printf(" wake lateness %.0f/%.0f us; states->command %.0f/%.0f us\n",
+                  static_cast<double>(alive.lateness_p99_ns) * 1e-3,
+                  static_cast<double>(gone.lateness_p99_ns) * 1e-3,
+                  static_cast<double>(alive.e2e_p99_ns) * 1e-3, static_cast<double>(gone.e2e_p99_ns) * 1e-3);
+    }
+    std::printf("%s", v.table.c_str());
+    EXPECT_EQ(obs.state_gaps(), 0u)
+        << "MotorStates seqs missing (besides the observer's own overflowed gaps: " << obs.overflows() << ")";
+    expect_still_running(obs, windows_text);
 
-  // If the transport stopped publishing (seen once: its publish spinning in iceoryx's lock-free queue push
-  // after the kill, RouDi then blocked on that publisher's lock), any new port request would hang: fail now.
-  const std::uint64_t before_late = obs.newest_seq();
-  obs.observe("check", 200ms);
-  if (obs.newest_seq() < before_late + 100) {
-    ADD_FAILURE() << "MotorStates stopped after the SIGKILL of focrt-telemetry (newest seq "
-                  << obs.newest_seq() << "): the transport no longer publishes\n"
-                  << logs();
-    return;
-  }
-  // Late observers (what `focrt status` does) after the kill, under a watchdog: a RouDi that no longer
-  // answers would block the port request for ever.
-  std::atomic<bool> answered{false};
-  std::thread watchdog([&] {
-    for (int i = 0; i < 500 && !answered; ++i) std::this_thread::sleep_for(10ms);
-    if (answered) return;
-    std::printf(
-        "[  FAILED  ] RouDi did not answer a new subscriber within 5 s after the SIGKILL of "
-        "focrt-telemetry\n%s",
-        logs().c_str());
-    std::fflush(stdout);
-    std::_Exit(1);
+    // If the transport stopped publishing (seen once: its publish spinning in iceoryx's lock-free queue push
+    // after the kill, RouDi then blocked on that publisher's lock), any new port request would hang: fail
+    // now.
+    const std::uint64_t before_late = obs.newest_seq();
+    obs.observe("check", 200ms);
+    if (obs.newest_seq() < before_late + 100) {
+      ADD_FAILURE() << "MotorStates stopped after the SIGKILL of focrt-telemetry (newest seq "
+                    << obs.newest_seq() << "): the transport no longer publishes\n"
+                    << logs();
+      return;
+    }
+    // Late observers (what `focrt status` does) after the kill, under a watchdog: a RouDi that no longer
+    // answers would block the port request for ever.
+    std::atomic<bool> answered{false};
+    std::thread watchdog([&] {
+      for (int i = 0; i < 500 && !answered; ++i) std::this_thread::sleep_for(10ms);
+      if (answered) return;
+      std::printf(
+          "[  FAILED  ] RouDi did not answer a new subscriber within 5 s after the SIGKILL of "
+          "focrt-telemetry\n%s",
+          logs().c_str());
+      std::fflush(stdout);
+      std::_Exit(1);
+    });
+    auto late_states = ipc::Subscriber<fi::MotorStates>::create("quad", {16, 0});
+    auto late_status = ipc::Subscriber<fi::SupervisorStatus>::create("quad", {4, 1});
+    answered = true;
+    watchdog.join();
+    ASSERT_TRUE(late_states.ok() && late_status.ok());
+    fi::MotorStates s;
+    fi::SupervisorStatus st{};
+    const bool states_arrive = stack_test::poll_until([&] { return late_states->take_latest(s) > 0; }, 2s);
+    const bool status_arrives = stack_test::poll_until([&] { return late_status->take_latest(st) > 0; }, 2s);
+    EXPECT_TRUE(states_arrive) << "a subscriber created after the kill receives no MotorStates";
+    EXPECT_TRUE(status_arrives) << "a subscriber created after the kill receives no SupervisorStatus";
+    EXPECT_EQ(st.state, fi::SupervisorState::kRunning) << "the supervisor left running after the kill";
+    const std::uint64_t before = obs.newest_seq();
+    obs.observe("after", 300ms);
+    EXPECT_GT(obs.newest_seq(), before + 200) << "the observer from before the kill stopped receiving";
   });
-  auto late_states = ipc::Subscriber<fi::MotorStates>::create("quad", {16, 0});
-  auto late_status = ipc::Subscriber<fi::SupervisorStatus>::create("quad", {4, 1});
-  answered = true;
-  watchdog.join();
-  ASSERT_TRUE(late_states.ok() && late_status.ok());
-  fi::MotorStates s;
-  fi::SupervisorStatus st{};
-  const bool states_arrive = stack_test::poll_until([&] { return late_states->take_latest(s) > 0; }, 2s);
-  const bool status_arrives = stack_test::poll_until([&] { return late_status->take_latest(st) > 0; }, 2s);
-  EXPECT_TRUE(states_arrive) << "a subscriber created after the kill receives no MotorStates";
-  EXPECT_TRUE(status_arrives) << "a subscriber created after the kill receives no SupervisorStatus";
-  EXPECT_EQ(st.state, fi::SupervisorState::kRunning) << "the supervisor left running after the kill";
-  const std::uint64_t before = obs.newest_seq();
-  obs.observe("after", 300ms);
-  EXPECT_GT(obs.newest_seq(), before + 200) << "the observer from before the kill stopped receiving";
-  if (!v.failures.empty()) std::printf("%s", logs().c_str());
+}
+
+// Must show 4, amplified: many observers SIGKILLed one after another. Before the first baseline, six more
+// focrt-telemetry processes and six `focrt status` are started beside the launcher's focrt-telemetry, so
+// thirteen readers of the RT processes' observer rings run (the bridges at 1 kHz, sleeping in futex_waitv
+// between wake-ups, the status probes polling). In an 8 s window they are SIGKILLed one by one, 600 ms
+// apart, at whatever instruction each happens to be. A reader cannot disturb a ring's writer
+// (docs/telemetry.md, "Why observer rings"): the window is judged against the baselines on both sides (all
+// thirteen running / none) like the single kill above, no MotorStates may go missing, and every RT process
+// must still be there (a livelocked publisher would have been ended by its LoopWatchdog, exit 70). The
+// processes are started before the baselines on purpose: on this non-RT kernel starting processes (exec,
+// DDS set-up) costs latency whatever they are, which is not what is measured here.
+TEST_F(TelemetryStack, ManyObserversKilledOneByOneCostTheRtLoopsNoOverrunsAndNoLatency) {
+  judge_with_one_repeat(
+      [&](Verdict& v) {
+        Observer obs("quad");
+        ASSERT_TRUE(obs.ok());
+        launch_running();
+        constexpr int kExtra = 6;
+        focrt::robot::ProcessGroup extra;
+        std::vector<std::string> names;
+        for (int i = 0; i < kExtra; ++i) {
+          const std::string n = std::to_string(i);
+          ASSERT_TRUE(extra
+                          .start({"telemetry-" + n,
+                                  FOCRT_APPS_DIR "/focrt-telemetry/focrt-telemetry",
+                                  {"--deployment", dep_->path},
+                                  log_dir_ + "/extra-telemetry-" + n + ".log",
+                                  {}})
+                          .ok());
+          ASSERT_TRUE(extra
+                          .start({"status-" + n,
+                                  FOCRT_CLI,
+                                  {"status", "--watch", "--deployment", dep_->path},
+                                  log_dir_ + "/extra-status-" + n + ".log",
+                                  {}})
+                          .ok());
+          names.push_back("telemetry-" + n);
+          names.push_back("status-" + n);
+        }
+        obs.observe("settle", 3000ms);
+        for (const auto& n : names) {
+          ASSERT_FALSE(stack_test::process_gone(extra.pid_of(n))) << n << " did not start\n"
+                                                                  << slurp(log_dir_ + "/extra-" + n + ".log");
+        }
+        const Window base1 = obs.observe("base-1", kWindow);
+        const auto rt_pids = launch_->pids();
+        std::vector<pid_t> victims{rt_pids.at("focrt-telemetry")};
+        for (const auto& n : names) victims.push_back(extra.pid_of(n));
+        std::atomic<int> kills{0};
+        std::thread killer([&] {
+          for (pid_t p : victims) {
+            if (::kill(p, SIGKILL) == 0) ++kills;
+            std::this_thread::sleep_for(600ms);
+          }
+        });
+        const Window killed = obs.observe("kills", 8000ms);
+        killer.join();
+        (void)extra.stop_all(1000ms);  // reaps the killed processes
+        const Window base2 = obs.observe("base-2", kWindow);
+        std::printf("[ info ] %d observer processes SIGKILLed\n", kills.load());
+
+        const std::int64_t phase = grid_phase_ns(obs.states(), base1.begin_ns, base1.end_ns);
+        judge(figures(obs, {base1, base2}, phase), figures(obs, {killed}, phase), killed.name, v);
+        std::printf("%s", v.table.c_str());
+        EXPECT_EQ(kills.load(), 1 + 2 * kExtra);
+        EXPECT_EQ(obs.state_gaps(), 0u)
+            << "MotorStates seqs missing (besides the observer's own overflowed gaps: " << obs.overflows()
+            << ")";
+        expect_still_running(obs, describe({base1, killed, base2}));
+        for (const auto& p : kRtProcesses) {
+          EXPECT_FALSE(stack_test::process_gone(rt_pids.at(p))) << p << " ended during the kills\n" << logs();
+        }
+      });
 }

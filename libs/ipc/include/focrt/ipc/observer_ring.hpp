@@ -132,9 +132,10 @@ class RingReader {
   std::string error_;
 };
 
-// Unlinks every /focrt-obs-<robot>-* segment whose writer is not alive (left by a SIGKILLed process);
-// returns how many. For `focrt launch` before it starts a stack; never while readers may want the data.
-int remove_stale_observer_rings(std::string_view robot);
+// Unlinks every /focrt-obs-<robot>-* segment (every /focrt-obs-* for an empty robot) whose writer is not
+// alive (left by a SIGKILLed process); returns how many. For `focrt launch` before it starts a stack, and
+// for tests that kill writers; never while readers may want the data.
+int remove_stale_observer_rings(std::string_view robot = "");
 
 // ---- typed front ends
 

@@ -21,13 +21,6 @@ inline constexpr const char* kRoudiSocketPath = "/tmp/roudi";
 
 bool roudi_running() noexcept;
 
-// Whether the process registered as `app_name` (init_runtime) died without deregistering, asked without
-// RouDi: its runtime's socket /tmp/<app_name> is still there but refuses connections (a live process
-// accepts them; one that exited cleanly, or has not registered yet, has no socket). An observer that
-// connects after a death uses it to stay off the dead process's ports: after a SIGKILL inside a publish,
-// subscribing to them would wedge RouDi (docs/host-stack.md, "Process death").
-bool runtime_died(const std::string& app_name) noexcept;
-
 // "RouDi (iceoryx daemon) is not running: start it with 'iox-roudi -c config/roudi.toml' or ..."
 std::string roudi_not_running_message();
 
