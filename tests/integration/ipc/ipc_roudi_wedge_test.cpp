@@ -111,7 +111,7 @@ TEST(IpcRoudiWedge, MonitoringRoudiWedgesOnRemovingSuchAPublisherAndTheWatchdogS
   // The wedge is real: a process that registers now does not get through.
   EXPECT_FALSE(new_processes_connect("late", std::chrono::seconds(3)));
   (void)roudi->stop(std::chrono::milliseconds(1000));  // SIGTERM does not end a wedged RouDi: SIGKILL
-  focrt::ipc::remove_stale_observer_rings();  // rings of the killed storm publishers
+  focrt::ipc::remove_stale_observer_rings();           // rings of the killed storm publishers
   EXPECT_FALSE(roudi_running());
 }
 
