@@ -1,8 +1,10 @@
 #include "telemetry_app.hpp"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cinttypes>
 #include <cstdio>
 #include <optional>
@@ -27,6 +29,17 @@ namespace fi = focrt::interfaces;
 namespace ft = focrt::telemetry;
 
 constexpr const char* kProcess = "focrt-telemetry";
+
+// While samples arrive, the rings are drained on this period (the shared-memory rate: at 1 kHz about one
+// sample per topic per drain; a ring holds 256).
+constexpr std::int64_t kDrainPeriodNs = 1'000'000;
+
+void sleep_until_ns(std::int64_t t_ns) {
+  const timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    if (rt::process_stop_flag().requested()) return;
+  }
+}
 
 // Rings are looked for (writer started) and re-checked (writer restarted) this often: one stat or shm_open
 // per ring. A ring that appears is read from its start, and it holds 256 ms of MotorStates at 1 kHz.
@@ -156,13 +169,24 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
     return n;
   };
   std::int64_t next_refresh = start + kRefreshPeriodNs;
+  bool drained_any = false;
+  std::int64_t next_drain = start;
   auto& stop = rt::process_stop_flag();
   while (!stop.requested()) {
     const std::int64_t now = ft::monotonic_now_ns();
     if (opt.duration_s > 0.0 && static_cast<double>(now - start) * 1e-9 >= opt.duration_s) break;
-    // Setpoints arrive over DDS, which has no ring to wait on: with the input enabled, look at least every
-    // 10 ms (the supervisor's setpoint timeout is 0.2 s).
-    (void)ipc::RingReader::wait_any(rings, sp_pub ? 10'000'000 : 50'000'000);
+    // While data flows this is a loop at kDrainPeriodNs on its own timer: the rings are drained and no
+    // writer is ever asked to wake anyone (a FUTEX_WAKE costs the RT publisher tens of µs on this VM).
+    // Only when a drain found nothing does it sleep on the rings' wake words, so an idle stack costs
+    // nothing and the first sample after a pause wakes it. Setpoints arrive over DDS, which has no ring to
+    // wait on: with the input enabled that sleep is at most 10 ms (the supervisor's timeout is 0.2 s).
+    if (drained_any) {
+      next_drain = std::max(next_drain + kDrainPeriodNs, ft::monotonic_now_ns() - kDrainPeriodNs);
+      sleep_until_ns(next_drain);
+    } else {
+      (void)ipc::RingReader::wait_any(rings, sp_pub ? 10'000'000 : 50'000'000);
+      next_drain = ft::monotonic_now_ns();
+    }
     const std::int64_t t0 = ft::monotonic_now_ns();
     if (t0 >= next_refresh) {
       next_refresh = t0 + kRefreshPeriodNs;
@@ -221,6 +245,7 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
         if (!sp_pub->publish(out)) ++sp_publish_failures;
       });
     }
+    drained_any = any;
     const std::int64_t t1 = ft::monotonic_now_ns();
     if (any) {
       work.record(t1 - t0);

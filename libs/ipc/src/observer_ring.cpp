@@ -316,6 +316,15 @@ void RingWriter::release() noexcept {
 }
 
 void RingWriter::write(const void* payload, std::size_t bytes) noexcept {
+  if (commit(payload, bytes)) wake();
+}
+
+void RingWriter::wake() noexcept {
+  // Shared (not FUTEX_PRIVATE) futex: the word lives in a segment other processes map.
+  syscall(SYS_futex, futex_addr(map_->header()->wake), FUTEX_WAKE, INT_MAX, nullptr, nullptr, 0);
+}
+
+bool RingWriter::commit(const void* payload, std::size_t bytes) noexcept {
   RingHeader& h = *map_->header();
   const std::uint64_t seq = h.head.load(std::memory_order_relaxed);  // only this writer stores it
   SlotHeader& slot = map_->slot(seq);
@@ -339,10 +348,7 @@ void RingWriter::write(const void* payload, std::size_t bytes) noexcept {
   h.head.store(seq + 1, std::memory_order_release);
   wake_counter_ = (wake_counter_ + 1) & ~detail::kWaitingBit;
   const std::uint32_t before = h.wake.exchange(wake_counter_, std::memory_order_seq_cst);
-  if ((before & detail::kWaitingBit) != 0) {
-    // Shared (not FUTEX_PRIVATE) futex: the word lives in a segment other processes map.
-    syscall(SYS_futex, futex_addr(h.wake), FUTEX_WAKE, INT_MAX, nullptr, nullptr, 0);
-  }
+  return (before & detail::kWaitingBit) != 0;
 }
 
 std::uint64_t RingWriter::written() const noexcept {

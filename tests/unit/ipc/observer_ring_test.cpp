@@ -247,6 +247,47 @@ TEST(ObserverRing, WriterWakesAWaitingReaderAndAnIdleWaitTimesOut) {
   EXPECT_TRUE(rb.take(&got, sizeof got));
 }
 
+// The writer owes a wake only to a reader that is asleep, and only once per sleep: the split write the
+// Publisher uses (commit before its iceoryx publish, wake after). A reader asleep when a sample is
+// committed stays asleep until wake().
+TEST(ObserverRing, CommitOwesAWakeOnlyToASleepingReaderAndWakeWakesIt) {
+  const std::string name = ring_name("owe");
+  auto w = RingWriter::open(name, layout(8));
+  ASSERT_TRUE(w);
+  RingReader r(name, layout(8));
+  ASSERT_TRUE(r.refresh());
+  const Sample s = make(1);
+  EXPECT_FALSE(w.value().commit(&s, sizeof s)) << "nobody sleeps: no wake owed";
+  std::atomic<int> wakes{0};
+  std::atomic<bool> stop{false};
+  std::thread reader([&] {
+    RingReader* one[] = {&r};
+    Sample got{};
+    while (!stop) {
+      while (r.take(&got, sizeof got)) {
+      }
+      (void)RingReader::wait_any(one, 5'000'000'000);
+      ++wakes;
+    }
+  });
+  // Commit until one finds the reader asleep (it owes the wake and clears the bit).
+  bool owed = false;
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  while (!owed && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(5ms);
+    owed = w.value().commit(&s, sizeof s);
+  }
+  ASSERT_TRUE(owed);
+  EXPECT_FALSE(w.value().commit(&s, sizeof s)) << "the commit that saw the bit cleared it";
+  const int before = wakes.load();
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(wakes.load(), before) << "without wake() the sleeping reader is not woken";
+  stop = true;
+  w.value().wake();
+  reader.join();
+  EXPECT_EQ(wakes.load(), before + 1);
+}
+
 TEST(ObserverRing, WaitWithNothingAttachedSleepsTheTimeout) {
   RingReader absent(ring_name("absent"), layout(8));
   EXPECT_FALSE(absent.refresh());

@@ -79,8 +79,9 @@ class Publisher {
   }
 
   // RT: fills a loaned chunk in place with fill(T&) and publishes it (zero copy), after copying it into the
-  // observer ring if T has one. The chunk starts value-initialised (T{}). Returns false, counted in
-  // loan_failures(), if no chunk was available (then the observers see nothing either).
+  // observer ring if T has one (and waking an observer asleep on the ring, after the publish). The chunk
+  // starts value-initialised (T{}). Returns false, counted in loan_failures(), if no chunk was available
+  // (then the observers see nothing either).
   template <class Fill>
   bool publish_with(Fill&& fill) noexcept {
     auto loaned = port_->loan();
@@ -90,8 +91,11 @@ class Publisher {
     }
     auto& sample = loaned.value();
     fill(*sample.get());
-    if (ring_) ring_->write(sample.get(), sizeof(T));
+    // The ring first (a copy of the chunk we still own), the wake of a sleeping observer, if one is owed,
+    // only after the RT subscribers have the sample.
+    const bool wake = ring_ && ring_->commit(sample.get(), sizeof(T));
     sample.publish();
+    if (wake) ring_->wake();
     return true;
   }
 

@@ -14,7 +14,8 @@
 // calls FUTEX_WAKE only if that bit was set. A reader killed while waiting costs the writer one wake, never
 // more. Never a busy poll.
 //
-// RingWriter::write is RT: no allocation, no lock, no syscall except that one FUTEX_WAKE. Everything else
+// RingWriter::write is RT: no allocation, no lock, no syscall except that one FUTEX_WAKE (only when a
+// reader is asleep; focrt-telemetry sleeps on the rings only while no data flows). Everything else
 // (open, attach, refresh, stale clean-up) allocates or talks to the kernel and belongs in configure or in a
 // non-RT observer.
 #pragma once
@@ -63,8 +64,14 @@ class RingWriter {
   RingWriter& operator=(RingWriter&&) noexcept;
   ~RingWriter();
 
-  // RT: copies `bytes` (== layout.payload_bytes) from `payload` into the next slot and publishes it.
+  // RT: copies `bytes` (== layout.payload_bytes) from `payload` into the next slot and publishes it, then
+  // wakes the readers asleep on the ring, if any: commit() and, when it returns true, wake().
   void write(const void* payload, std::size_t bytes) noexcept;
+  // RT: the two halves of write(), so a publisher can hand its sample to its RT consumers between them
+  // and make the wake syscall (tens of µs on a VM) only after that. commit() returns whether a reader is
+  // asleep on the ring (then wake() is owed; the bit that said so is cleared).
+  [[nodiscard]] bool commit(const void* payload, std::size_t bytes) noexcept;
+  void wake() noexcept;
 
   [[nodiscard]] std::uint64_t written() const noexcept;  // samples in this ring's life (all writers)
   [[nodiscard]] const std::string& name() const noexcept { return name_; }
