@@ -15,6 +15,8 @@
 #include <cerrno>
 #include <climits>
 
+#include "focrt/rt/clock.hpp"
+
 namespace focrt::ipc {
 namespace detail {
 
@@ -102,11 +104,7 @@ using detail::RingMapping;
 using detail::SlotHeader;
 using detail::writing;
 
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using rt::now_ns;
 
 bool process_alive(std::int32_t pid) {
   return pid > 0 && (kill(pid, 0) == 0 || errno != ESRCH);
@@ -224,7 +222,7 @@ Mapped create_new(const std::string& name, const RingLayout& l) {
   h->slot_count = l.slot_count;
   h->payload_version = l.payload_version;
   h->payload_bytes = l.payload_bytes;
-  h->created_ns = mono_ns();
+  h->created_ns = now_ns();
   std::memcpy(h->type_name, l.type_name.data(), std::min(l.type_name.size(), detail::kTypeNameCapacity - 1));
   h->magic.store(detail::kMagic, std::memory_order_release);
   out.map = std::make_unique<RingMapping>();
@@ -359,7 +357,7 @@ std::uint64_t RingWriter::written() const noexcept {
 // RingReader
 
 RingReader::RingReader(std::string name, RingLayout layout, std::uint32_t backlog)
-    : name_(std::move(name)), layout_(std::move(layout)), backlog_(backlog), created_ns_(mono_ns()) {
+    : name_(std::move(name)), layout_(std::move(layout)), backlog_(backlog), created_ns_(now_ns()) {
   buffer_.resize(detail::words_for(layout_.payload_bytes));
 }
 RingReader::RingReader(RingReader&&) noexcept = default;
@@ -451,7 +449,7 @@ bool RingReader::take(void* out, std::size_t bytes) noexcept {
 }
 
 bool RingReader::wait_any(std::span<RingReader* const> readers, std::int64_t timeout_ns) {
-  const std::int64_t deadline = mono_ns() + std::max<std::int64_t>(timeout_ns, 0);
+  const std::int64_t deadline = now_ns() + std::max<std::int64_t>(timeout_ns, 0);
   for (;;) {
     // Announce that we are about to sleep on every attached ring, then look once more: a sample committed
     // after this point either finds the bit set (and wakes us) or changes the word (and FUTEX wait
@@ -475,7 +473,7 @@ bool RingReader::wait_any(std::span<RingReader* const> readers, std::int64_t tim
     for (RingReader* r : readers) {
       if (r != nullptr && r->pending() > 0) return true;
     }
-    const std::int64_t now = mono_ns();
+    const std::int64_t now = now_ns();
     if (now >= deadline) return false;
     timespec abs{static_cast<time_t>(deadline / 1'000'000'000), static_cast<long>(deadline % 1'000'000'000)};
     if (count == 0) {

@@ -33,10 +33,16 @@ TEST(SimRunner, AnswersQueriesPromptlyAndSimulatedTimeKeepsUpWithTheWallClock) {
   auto runner = fs::SimRunner::create(*rig.value(), std::move(rxs), std::move(txs));
   ASSERT_TRUE(runner.ok()) << runner.error();
   auto& r = *runner.value();
-  r.start();
   focrt::rt::StopFlag stop;
-  const std::int64_t t0 = focrt::rt::now_ns();
-  std::thread stepper([&] { r.run(stop, [](const fs::ChunkInfo&) {}); });
+  r.start();
+  // Wall time from run()'s call to its return, taken in the stepping thread: the accounting covers exactly
+  // that span (the thread's start-up and the main thread's wake-ups after stop() do not belong to it).
+  std::int64_t t0 = 0, t_end = 0;
+  std::thread stepper([&] {
+    t0 = focrt::rt::now_ns();
+    r.run(stop, [](const fs::ChunkInfo&) {});
+    t_end = focrt::rt::now_ns();
+  });
 
   focrt::can::Frame q;
   q.id = 0x8003;  // host 0 -> servo 3, reply requested: above 0x7ff, so an extended frame
@@ -60,7 +66,7 @@ TEST(SimRunner, AnswersQueriesPromptlyAndSimulatedTimeKeepsUpWithTheWallClock) {
   stop.request();
   stepper.join();
   r.stop();
-  const double wall_s = static_cast<double>(focrt::rt::now_ns() - t0) * 1e-9;
+  const double wall_s = static_cast<double>(t_end - t0) * 1e-9;
   EXPECT_EQ(answered, 40);
   // How fast queries are answered is a latency figure, not a pass/fail property: it depends on the build
   // (an ASan build cannot keep real time) and on the machine, so it is printed here and measured by
