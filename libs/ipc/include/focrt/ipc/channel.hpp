@@ -117,7 +117,8 @@ class Publisher {
 
 struct SubscriberOptions {
   // Samples queued for this subscriber; when full the publisher overwrites the oldest. RT consumers that
-  // only want the newest sample use 1; telemetry uses a deeper queue and reports its losses.
+  // only want the newest sample use 1; a test's observer uses a deeper queue and counts its losses
+  // (product observers read observer rings instead of subscribing).
   std::uint64_t queue_capacity = 1;
   std::uint64_t history_request = 0;  // samples of the publisher's history to receive on connect
 };
