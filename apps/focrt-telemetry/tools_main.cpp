@@ -14,74 +14,52 @@
 
 namespace ft = focrt::telemetry;
 
-namespace {
-
-// Pulls "--name VALUE" out of args.
-bool take_value(std::vector<std::string>& args, const char* name, std::string* out) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == name && i + 1 < args.size()) {
-      *out = args[i + 1];
-      args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
-      return true;
-    }
-  }
-  return false;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  (void)focrt::rt::install_stop_signal_handlers();
-  std::string v;
 #if defined(FOCRT_TOOL_PLOT)
-  ft::PlotOptions o;
-  if (take_value(args, "--out", &v)) o.output_prefix = v;
-  if (take_value(args, "--format", &v)) o.format = v;
-  if (args.size() != 1) {
-    std::fprintf(stderr, "usage: focrt-plot FILE [--out PREFIX] [--format png|svg]\n");
-    return 2;
-  }
-  o.path = args[0];
-  return ft::run_plot(o);
+  const ft::Tool tool = ft::Tool::kPlot;
+  const char* name = "focrt-plot";
+#elif defined(FOCRT_TOOL_ECHO)
+  const ft::Tool tool = ft::Tool::kEcho;
+  const char* name = "focrt-echo";
 #else
-  ft::DdsConfig dds;
-  std::string robot = "robot";
-  double duration = 0.0;
-  std::uint64_t count = 0;
-  if (take_value(args, "--duration", &v)) duration = std::atof(v.c_str());
-  if (take_value(args, "--count", &v)) count = std::strtoull(v.c_str(), nullptr, 10);
+  const ft::Tool tool = ft::Tool::kRecord;
+  const char* name = "focrt-record";
+#endif
+  ft::ToolArgs a;
   std::string error;
-  if (!ft::parse_dds_args(args, dds, robot, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
+  if (!ft::parse_tool_args(tool, std::vector<std::string>(argv + 1, argv + argc), a, &error)) {
+    std::fprintf(stderr, "%s: %s\n%s", name, error.c_str(), ft::tool_usage(tool, name).c_str());
     return 2;
   }
+  if (a.help) {
+    std::fputs(ft::tool_usage(tool, name).c_str(), stdout);
+    return 0;
+  }
+  (void)focrt::rt::install_stop_signal_handlers();
   auto stop = [] { return focrt::rt::process_stop_flag().requested(); };
-#if defined(FOCRT_TOOL_ECHO)
-  if (args.size() != 1) {
-    std::fprintf(stderr, "usage: focrt-echo TOPIC [--count N] [--duration S] [DDS options]\n");
-    return 2;
-  }
+#if defined(FOCRT_TOOL_PLOT)
+  (void)stop;
+  ft::PlotOptions o;
+  o.path = a.positional;
+  o.output_prefix = a.output_prefix;
+  o.format = a.format;
+  return ft::run_plot(o);
+#elif defined(FOCRT_TOOL_ECHO)
   ft::EchoOptions o;
-  o.dds = dds;
-  o.robot = robot;
-  o.topic = args[0];
-  o.max_samples = count;
-  o.duration_s = duration;
+  o.dds = a.dds;
+  o.robot = a.robot;
+  o.topic = a.positional;
+  o.max_samples = a.count;
+  o.duration_s = a.duration_s;
   o.should_stop = stop;
   return ft::run_echo(o);
 #else
-  if (args.size() != 1 || count != 0) {
-    std::fprintf(stderr, "usage: focrt-record FILE [--duration S] [DDS options]\n");
-    return 2;
-  }
   ft::RecordOptions o;
-  o.dds = dds;
-  o.robot = robot;
-  o.path = args[0];
-  o.duration_s = duration;
+  o.dds = a.dds;
+  o.robot = a.robot;
+  o.path = a.positional;
+  o.duration_s = a.duration_s;
   o.should_stop = stop;
   return ft::run_record(o);
-#endif
 #endif
 }

@@ -148,7 +148,16 @@ void print_status_line(const config::Deployment& d, robot::StackProbe& probe, bo
 int cmd_launch(std::vector<std::string> args) {
   std::string v;
   double duration_s = 0.0;
-  if (take_value(args, "--duration", &v)) duration_s = std::atof(v.c_str());
+  if (take_value(args, "--duration", &v)) {
+    char* end = nullptr;
+    duration_s = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !std::isfinite(duration_s) || duration_s < 0.0) {
+      std::fprintf(stderr,
+                   "focrt launch: --duration needs a number of seconds >= 0 (0 = until stopped), got '%s'\n",
+                   v.c_str());
+      return 2;
+    }
+  }
   const bool demo = take_flag(args, "--demo");
   const bool stop_on_exit = take_flag(args, "--stop-on-exit");
   std::vector<std::string> search_dirs;
@@ -479,49 +488,43 @@ int cmd_status(std::vector<std::string> args) {
 // ---------------------------------------------------------------------------------------------------------
 int cmd_telemetry(const std::string& which, std::vector<std::string> args) {
   namespace ft = focrt::telemetry;
+  const ft::Tool tool = which == "echo"     ? ft::Tool::kEcho
+                        : which == "record" ? ft::Tool::kRecord
+                                            : ft::Tool::kPlot;
+  ft::ToolArgs a;
+  std::string error;
+  if (!ft::parse_tool_args(tool, std::move(args), a, &error)) {
+    std::fprintf(stderr, "focrt %s: %s\n%s", which.c_str(), error.c_str(),
+                 ft::tool_usage(tool, "focrt " + which).c_str());
+    return 2;
+  }
+  if (a.help) {
+    std::fputs(ft::tool_usage(tool, "focrt " + which).c_str(), stdout);
+    return 0;
+  }
   (void)rt::install_stop_signal_handlers();
-  std::string v;
-  if (which == "plot") {
+  if (tool == ft::Tool::kPlot) {
     ft::PlotOptions o;
-    if (take_value(args, "--out", &v)) o.output_prefix = v;
-    if (take_value(args, "--format", &v)) o.format = v;
-    if (args.size() != 1) {
-      usage(stderr);
-      return 2;
-    }
-    o.path = args[0];
+    o.path = a.positional;
+    o.output_prefix = a.output_prefix;
+    o.format = a.format;
     return ft::run_plot(o);
   }
-  ft::DdsConfig dds;
-  std::string robot_name = "robot";
-  double duration = 0.0;
-  std::uint64_t count = 0;
-  if (take_value(args, "--duration", &v)) duration = std::atof(v.c_str());
-  if (take_value(args, "--count", &v)) count = std::strtoull(v.c_str(), nullptr, 10);
-  std::string error;
-  if (!ft::parse_dds_args(args, dds, robot_name, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 2;
-  }
-  if (args.size() != 1) {
-    usage(stderr);
-    return 2;
-  }
-  if (which == "echo") {
+  if (tool == ft::Tool::kEcho) {
     ft::EchoOptions o;
-    o.dds = dds;
-    o.robot = robot_name;
-    o.topic = args[0];
-    o.max_samples = count;
-    o.duration_s = duration;
+    o.dds = a.dds;
+    o.robot = a.robot;
+    o.topic = a.positional;
+    o.max_samples = a.count;
+    o.duration_s = a.duration_s;
     o.should_stop = stop_requested;
     return ft::run_echo(o);
   }
   ft::RecordOptions o;
-  o.dds = dds;
-  o.robot = robot_name;
-  o.path = args[0];
-  o.duration_s = duration;
+  o.dds = a.dds;
+  o.robot = a.robot;
+  o.path = a.positional;
+  o.duration_s = a.duration_s;
   o.should_stop = stop_requested;
   return ft::run_record(o);
 }

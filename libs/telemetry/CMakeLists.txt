@@ -30,6 +30,7 @@ add_library(focrt_telemetry STATIC
   src/bridge.cpp
   src/deployment.cpp
   src/setpoints.cpp
+  src/tool_args.cpp
 )
 add_library(focrt::telemetry ALIAS focrt_telemetry)
 target_include_directories(focrt_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -17,3 +17,6 @@ target_compile_definitions(test_telemetry_deployment PRIVATE FOCRT_SOURCE_DIR="$
 focrt_add_gtest(NAME test_telemetry_setpoint_input LABEL unit
   SOURCES test_setpoints.cpp
   LIBS focrt::telemetry focrt::alloc_guard)
+focrt_add_gtest(NAME test_telemetry_tool_args LABEL unit
+  SOURCES test_tool_args.cpp
+  LIBS focrt::telemetry)

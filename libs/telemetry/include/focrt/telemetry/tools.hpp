@@ -56,4 +56,26 @@ struct PlotOptions {
 // Removes what it consumed from args; returns false with `error` set on a malformed option.
 bool parse_dds_args(std::vector<std::string>& args, DdsConfig& dds, std::string& robot, std::string* error);
 
+enum class Tool { kEcho, kRecord, kPlot };
+
+// The command line of `focrt echo|record|plot` and of the standalone focrt-echo / -record / -plot.
+struct ToolArgs {
+  bool help = false;       // --help or -h: print tool_usage() and exit 0
+  std::string positional;  // TOPIC (echo) or FILE (record, plot)
+  DdsConfig dds;           // echo, record
+  std::string robot = "robot";
+  double duration_s = 0.0;  // echo, record: 0 = until stopped
+  std::uint64_t count = 0;  // echo: 0 = no limit
+  std::string output_prefix;
+  std::string format = "png";  // plot
+};
+
+// Parses a tool's arguments. Every value is checked (`--duration 1s` is an error, not 0 = "forever"), an
+// option the tool does not take is an error, and exactly one positional is required, which must not look
+// like an option (a misspelt `--hepl` must not become the file a recording is written to). Returns false
+// with `error` set.
+bool parse_tool_args(Tool tool, std::vector<std::string> args, ToolArgs& out, std::string* error);
+// "usage: <prefix> FILE [--duration S] [DDS options]\n..." for the tool; prefix e.g. "focrt record".
+std::string tool_usage(Tool tool, const std::string& prefix);
+
 }  // namespace focrt::telemetry
