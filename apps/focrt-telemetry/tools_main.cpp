@@ -36,30 +36,5 @@ int main(int argc, char** argv) {
     return 0;
   }
   (void)focrt::rt::install_stop_signal_handlers();
-  auto stop = [] { return focrt::rt::process_stop_flag().requested(); };
-#if defined(FOCRT_TOOL_PLOT)
-  (void)stop;
-  ft::PlotOptions o;
-  o.path = a.positional;
-  o.output_prefix = a.output_prefix;
-  o.format = a.format;
-  return ft::run_plot(o);
-#elif defined(FOCRT_TOOL_ECHO)
-  ft::EchoOptions o;
-  o.dds = a.dds;
-  o.robot = a.robot;
-  o.topic = a.positional;
-  o.max_samples = a.count;
-  o.duration_s = a.duration_s;
-  o.should_stop = stop;
-  return ft::run_echo(o);
-#else
-  ft::RecordOptions o;
-  o.dds = a.dds;
-  o.robot = a.robot;
-  o.path = a.positional;
-  o.duration_s = a.duration_s;
-  o.should_stop = stop;
-  return ft::run_record(o);
-#endif
+  return ft::run_tool(tool, a, [] { return focrt::rt::process_stop_flag().requested(); });
 }

@@ -503,30 +503,7 @@ int cmd_telemetry(const std::string& which, std::vector<std::string> args) {
     return 0;
   }
   (void)rt::install_stop_signal_handlers();
-  if (tool == ft::Tool::kPlot) {
-    ft::PlotOptions o;
-    o.path = a.positional;
-    o.output_prefix = a.output_prefix;
-    o.format = a.format;
-    return ft::run_plot(o);
-  }
-  if (tool == ft::Tool::kEcho) {
-    ft::EchoOptions o;
-    o.dds = a.dds;
-    o.robot = a.robot;
-    o.topic = a.positional;
-    o.max_samples = a.count;
-    o.duration_s = a.duration_s;
-    o.should_stop = stop_requested;
-    return ft::run_echo(o);
-  }
-  ft::RecordOptions o;
-  o.dds = a.dds;
-  o.robot = a.robot;
-  o.path = a.positional;
-  o.duration_s = a.duration_s;
-  o.should_stop = stop_requested;
-  return ft::run_record(o);
+  return ft::run_tool(tool, a, stop_requested);
 }
 
 }  // namespace

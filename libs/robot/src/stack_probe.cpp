@@ -8,13 +8,12 @@
 #include "focrt/robot/joint_map.hpp"
 #include "focrt/robot/leg.hpp"
 #include "focrt/rt/clock.hpp"
+#include "focrt/rt/process_table.hpp"
 
 namespace focrt::robot {
 
 namespace {
 constexpr std::size_t kRing = 4096;
-constexpr const char* kRtProcesses[] = {"focrt-can-transport", "focrt-supervisor", "focrt-impedance",
-                                        "focrt-motor-sim"};
 }  // namespace
 
 struct StackProbe::Impl {
@@ -44,7 +43,11 @@ struct StackProbe::Impl {
 
 rt::Result<StackProbe> StackProbe::create(const config::Deployment& d) {
   auto impl = std::make_unique<Impl>(d);
-  for (const char* name : kRtProcesses) impl->loop_stats.emplace_back(d.robot, name, 1);
+  // Every process of the table that publishes LoopStats (not RouDi, not focrt-telemetry itself).
+  for (const auto& p : rt::kProcessTable) {
+    if (p.name == "iox-roudi" || p.name == "focrt-telemetry") continue;
+    impl->loop_stats.emplace_back(d.robot, p.name, 1);
+  }
   for (const auto& m : d.motors)
     impl->maps.push_back(JointMap{static_cast<double>(m.direction), m.gear_ratio});
   impl->cartesian = d.controller.type == config::ControllerType::kCartesian && d.motors.size() == 2;

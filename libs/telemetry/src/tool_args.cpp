@@ -94,4 +94,36 @@ bool parse_tool_args(Tool tool, std::vector<std::string> args, ToolArgs& out, st
   return true;
 }
 
+int run_tool(Tool tool, const ToolArgs& a, std::function<bool()> should_stop) {
+  switch (tool) {
+    case Tool::kPlot: {
+      PlotOptions o;
+      o.path = a.positional;
+      o.output_prefix = a.output_prefix;
+      o.format = a.format;
+      return run_plot(o);
+    }
+    case Tool::kEcho: {
+      EchoOptions o;
+      o.dds = a.dds;
+      o.robot = a.robot;
+      o.topic = a.positional;
+      o.max_samples = a.count;
+      o.duration_s = a.duration_s;
+      o.should_stop = std::move(should_stop);
+      return run_echo(o);
+    }
+    case Tool::kRecord: {
+      RecordOptions o;
+      o.dds = a.dds;
+      o.robot = a.robot;
+      o.path = a.positional;
+      o.duration_s = a.duration_s;
+      o.should_stop = std::move(should_stop);
+      return run_record(o);
+    }
+  }
+  return 2;
+}
+
 }  // namespace focrt::telemetry

@@ -42,9 +42,9 @@ inline constexpr std::array<ProcessRtSpec, 6> kProcessTable{{
      "Stands in for the motor controllers' own MCUs, which never share a CPU with the host stack: its own "
      "core (CPU 0), FIFO so simulated firmware time tracks real time."},
     {"focrt-telemetry", SchedPolicy::kOther, 0, 0, 1000.0, true,
-     "Best effort by design: SCHED_OTHER on the non-RT core, wakes on the shared-memory topics it bridges "
-     "(50 ms wait slices) and publishes DDS at each topic's configured rate; discard-oldest queues, so it "
-     "can never slow the RT processes."},
+     "Best effort by design: SCHED_OTHER on the non-RT core; reads the RT processes' observer rings (it "
+     "holds nothing of theirs, so it can never slow them), draining them every 1 ms while data flows and "
+     "sleeping on them when idle, and publishes DDS at each topic's configured rate."},
     {"iox-roudi", SchedPolicy::kOther, 0, 0, 0.0, false,
      "Discovery and monitoring only, not on the data path (zero-copy transfers bypass it)."},
 }};

@@ -77,5 +77,7 @@ struct ToolArgs {
 bool parse_tool_args(Tool tool, std::vector<std::string> args, ToolArgs& out, std::string* error);
 // "usage: <prefix> FILE [--duration S] [DDS options]\n..." for the tool; prefix e.g. "focrt record".
 std::string tool_usage(Tool tool, const std::string& prefix);
+// Runs the tool with parsed arguments (run_echo / run_record / run_plot); returns its exit status.
+[[nodiscard]] int run_tool(Tool tool, const ToolArgs& args, std::function<bool()> should_stop);
 
 }  // namespace focrt::telemetry
