@@ -1,6 +1,7 @@
-// Stand-in for a ROS 2 subscriber: reads rt/joint_states with a type compiled from this folder's own
-// ROS 2 IDL copy and the plain Cyclone C API (nothing from focrt), with rclcpp's default QoS (reliable,
-// keep-last 10, volatile), and prints each sample as one line:
+// Stand-in for a ROS 2 subscriber: reads rt/joint_states with a type generated from the ROS 2 .msg
+// definitions (see CMakeLists.txt: with or without type information) and the plain Cyclone C API (nothing
+// from focrt), with rclcpp's default QoS (reliable, keep-last 10, volatile), and prints each sample as one
+// line:
 //   JS <sec> <nanosec> <frame_id> <n> {<name> <position> <velocity> <effort>}×n
 // Usage: ros2_joint_state_reader DOMAIN COUNT TIMEOUT_S. Prints READY once its reader exists.
 #include <cstdio>

@@ -1,6 +1,8 @@
 // Multi-process DDS tests of the telemetry bridge on the loopback configuration: another process (reliable
-// QoS) receives a 1 kHz motor-state stream whole and in order; an independent ROS 2-IDL reader decodes
-// rt/joint_states into the values the deployment mapping implies; a late subscriber gets the latest
+// QoS) receives a 1 kHz motor-state stream whole and in order; an independent reader whose types are
+// generated from the ROS 2 .msg definitions decodes rt/joint_states into the values the deployment mapping
+// implies; so does one without type information (type-name matching, as rmw_cyclonedds), while a reader
+// whose annotations change the type identifiers is not matched; a late subscriber gets the latest
 // supervisor status and fault; a subscriber that stops reading does not block the bridge's writes.
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -113,16 +115,15 @@ TEST(TelemetryDds, SubscriberInAnotherProcessReceivesEveryOneKilohertzSampleInOr
 TEST(TelemetryDds, IndependentRos2ReaderDecodesJointStatesAsTheDeploymentMapsThem) {
   const std::string robot = unique_robot("ros2");
   ft::BridgeConfig c = bridge_config(robot);
-  // direction and gear ratio as the deployment schema defines them (gear_ratio = controller output turns
-  // per joint turn): joint = direction·output/gear_ratio, effort = direction·gear_ratio·torque.
+  // MotorStates are in joint units already (interfaces/messages.hpp: the transport alone applies the
+  // deployment's direction and gear ratio), so each joint carries its motor's numbers unchanged, in the
+  // deployment's joint order.
   struct Joint {
     const char* name;
     std::uint8_t id;
-    double direction;
-    double gear;
   };
-  const Joint joints[] = {{"lf_hip", 1, 1.0, 1.0}, {"lf_knee", 2, -1.0, 2.0}, {"lf_ankle", 3, 1.0, 6.0}};
-  for (const Joint& j : joints) c.joints.push_back({j.name, j.id, j.direction, j.gear});
+  const Joint joints[] = {{"lf_hip", 1}, {"lf_knee", 2}, {"lf_ankle", 3}};
+  for (const Joint& j : joints) c.joints.push_back({j.name, j.id});
   c.frame_id = "base_link";
   std::string error;
   auto bridge = ft::Bridge::create(c, &error);
@@ -178,12 +179,11 @@ TEST(TelemetryDds, IndependentRos2ReaderDecodesJointStatesAsTheDeploymentMapsThe
       f >> name >> pos >> vel >> eff;
       const Joint& j = joints[i];
       ASSERT_EQ(name, j.name) << line;
-      // Recover the sample number from the hip (identity mapping), then check every joint against it.
+      // Recover the sample number from the hip, then check every joint against it.
       if (i == 0) k = static_cast<int>(std::lround((pos - 1.0) / 0.01));
-      const double out_pos = 0.01 * k + j.id, out_vel = -0.5 * k + j.id, out_tq = 0.02 * k * j.id;
-      EXPECT_NEAR(pos, j.direction * out_pos / j.gear, 1e-12) << line;
-      EXPECT_NEAR(vel, j.direction * out_vel / j.gear, 1e-12) << line;
-      EXPECT_NEAR(eff, j.direction * out_tq * j.gear, 1e-12) << line;
+      EXPECT_NEAR(pos, 0.01 * k + j.id, 1e-12) << line;
+      EXPECT_NEAR(vel, -0.5 * k + j.id, 1e-12) << line;
+      EXPECT_NEAR(eff, 0.02 * k * j.id, 1e-12) << line;
     }
     EXPECT_EQ(k, decoded + 1) << "samples arrive in order";
     ++decoded;
@@ -253,3 +253,77 @@ TEST_P(StalledSubscriber, DoesNotBlockTheBridgesWrites) {
 }
 
 INSTANTIATE_TEST_SUITE_P(KeepLastAndKeepAll, StalledSubscriber, ::testing::Values("keep_last", "keep_all"));
+
+namespace {
+
+// Publishes `samples` two-joint JointStates at 100 Hz while `reader` (started with COUNT = samples) reads,
+// and returns how many it decoded with the joint names in deployment order.
+int joint_states_received_by(const char* reader_binary, int samples, double reader_timeout_s,
+                             bool expect_match) {
+  const std::string robot = unique_robot("typeid");
+  ft::BridgeConfig c = bridge_config(robot);
+  c.joints.push_back({"hip", 1});
+  c.joints.push_back({"knee", 2});
+  std::string error;
+  auto bridge = ft::Bridge::create(c, &error);
+  EXPECT_NE(bridge, nullptr) << error;
+  if (!bridge) return -1;
+  Child reader(
+      {reader_binary, std::to_string(kDomain), std::to_string(samples), std::to_string(reader_timeout_s)}, {},
+      false);
+  EXPECT_TRUE(reader.ok());
+  EXPECT_TRUE(reader.wait_for_text("READY", 10.0));
+  // A matching reader is discovered within seconds on loopback; a non-matching one never is, so the
+  // publisher then simply writes into the same window the reader listens in.
+  const bool matched = wait_subscribers(*bridge, ft::TopicKind::kJointState, 1, expect_match ? 10.0 : 2.0);
+  EXPECT_EQ(matched, expect_match);
+  std::int64_t t = now_ns();
+  for (int k = 1; k <= samples; ++k) {
+    fi::MotorStates s;
+    s.motor_count = 2;
+    s.seq = static_cast<std::uint64_t>(k);
+    s.sample_time_ns = t;
+    s.motors[0].id = 1;
+    s.motors[0].position_rad = 0.01 * k;
+    s.motors[1].id = 2;
+    s.motors[1].position_rad = -0.01 * k;
+    bridge->on_motor_states(s, now_ns());
+    t += 10'000'000;
+    sleep_until(t);
+  }
+  reader.wait_exit(reader_timeout_s + 30.0);
+  std::istringstream lines(reader.output());
+  std::string line;
+  int decoded = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("JS ", 0) != 0) continue;
+    std::istringstream f(line.substr(3));
+    long long sec = 0;
+    unsigned long long nsec = 0;
+    std::string frame, hip, knee;
+    unsigned n = 0;
+    double pos = 0, vel = 0, eff = 0;
+    f >> sec >> nsec >> frame >> n >> hip >> pos >> vel >> eff >> knee;
+    EXPECT_EQ(n, 2u) << line;
+    EXPECT_EQ(hip, "hip") << line;
+    EXPECT_EQ(knee, "knee") << line;
+    ++decoded;
+  }
+  return decoded;
+}
+
+}  // namespace
+
+// rmw_cyclonedds registers its types without XTypes type information, so Cyclone DDS matches it by type
+// name alone: such a reader must receive rt/joint_states too.
+TEST(TelemetryDds, Ros2ReaderWithoutTypeInformationReceivesJointStates) {
+  constexpr int kSamples = 100;
+  EXPECT_EQ(joint_states_received_by(FOCRT_ROS2_JOINT_STATE_READER_TYPELESS, kSamples, 20.0, true), kSamples);
+}
+
+// Control: a reader whose types carry @nested / @topic has other type identifiers than the plain rosidl
+// types focrt publishes, and Cyclone DDS 0.10 does not match it. If this reader received anything, the
+// identity tests above would not be testing the type identifiers at all.
+TEST(TelemetryDds, ReaderWithOtherTypeIdentifiersIsNotMatched) {
+  EXPECT_EQ(joint_states_received_by(FOCRT_ROS2_JOINT_STATE_READER_NESTED, 200, 4.0, false), 0);
+}
