@@ -1,11 +1,13 @@
-// focrt-fw-sim: one simulated motor controller — the SIL firmware with its CAN register server, console
-// and simulated flash — driven by CAN frames.
+// focrt-fw-sim: simulated motor controllers — the SIL firmware with its CAN register server, console and
+// simulated flash — driven by CAN frames.
 //   Replay/script mode (default): reads one frame per line from FILE or stdin (candump log, cansend or
 //   fdcanusb `can send` form, plus `wait SECONDS` and '#' comments), feeds each to the controller at the
 //   current simulated instant and prints the replies in the style of the input line. Simulated time
 //   advances by --dt per frame line, or by the candump timestamps (--timing log).
-//   Bus mode (--bus NAME): attaches to a libs/can SimBus and serves frames for --id, either paced to wall
-//   time (--pace realtime) or advancing a fixed simulated time per received frame (--pace lockstep:S).
+//   Bus mode (--bus NAME) or SocketCAN mode (--can IFACE): attaches to a libs/can SimBus or a SocketCAN
+//   interface and serves frames for every --id given (one controller each, with its own flash), either paced
+//   to wall time (--pace realtime) or advancing a fixed simulated time per received frame (--pace
+//   lockstep:S). Frames for none of the ids are not received; replies go out on the same bus.
 // Exit status: 0 on success, 1 on malformed input (the message names the line and the field), 2 on usage.
 #include <atomic>
 #include <chrono>
@@ -20,7 +22,11 @@
 #include <thread>
 #include <vector>
 
+#include <algorithm>
+#include <memory>
+
 #include "focrt/can/sim_bus.hpp"
+#include "focrt/can/socket_can.hpp"
 #include "focrt/fw/can/host/frame_text.hpp"
 #include "focrt/fw/can/host/simulated_controller.hpp"
 #include "focrt/motor/presets.hpp"
@@ -37,7 +43,7 @@ void on_signal(int) {
 }
 
 struct Options {
-  int id = 1;
+  std::vector<int> ids;  // empty: id 1
   double dt_s = 0.001;
   bool log_timing = false;
   std::string motor = "x4114";
@@ -45,24 +51,29 @@ struct Options {
   std::string flash_file;
   std::string input = "-";
   std::string bus;
+  std::string can_iface;
   bool lockstep = false;
   double lockstep_s = 0.001;
   double duration_s = 0.0;  // bus mode: 0 = until SIGINT/SIGTERM
 };
 
 void usage() {
-  std::cerr << "usage: focrt-fw-sim [options] [FILE|-]\n"
-               "       focrt-fw-sim --bus NAME [options]\n"
-               "  --id N              controller CAN id, 1..126 (default 1)\n"
-               "  --motor NAME        x4114 | gimbal4822 | ipm (default x4114)\n"
-               "  --vbus V            bus voltage (default 24)\n"
-               "  --flash FILE        load the simulated flash from FILE at boot, save it back at exit\n"
-               "  --dt S              simulated seconds per frame line (default 0.001)\n"
-               "  --timing log        advance by the candump timestamps instead of --dt\n"
-               "  --bus NAME          serve a SimBus instead of reading lines\n"
-               "  --pace realtime     bus mode: simulated time follows wall time (default)\n"
-               "  --pace lockstep:S   bus mode: advance S simulated seconds per received frame\n"
-               "  --duration S        bus mode: stop after S wall seconds (default: at SIGINT/SIGTERM)\n";
+  std::cerr
+      << "usage: focrt-fw-sim [options] [FILE|-]\n"
+         "       focrt-fw-sim --bus NAME | --can IFACE [--id N]... [options]\n"
+         "  --id N              controller CAN id, 1..126 (default 1); bus and SocketCAN modes take\n"
+         "                      several (one controller each, all on the one bus)\n"
+         "  --motor NAME        x4114 | gimbal4822 | ipm (default x4114)\n"
+         "  --vbus V            bus voltage (default 24)\n"
+         "  --flash FILE        load the simulated flash from FILE at boot, save it back at exit\n"
+         "                      (with several ids: FILE.N for id N)\n"
+         "  --dt S              simulated seconds per frame line (default 0.001)\n"
+         "  --timing log        advance by the candump timestamps instead of --dt\n"
+         "  --bus NAME          serve a SimBus instead of reading lines\n"
+         "  --can IFACE         serve a SocketCAN interface (CAN-FD, MTU 72) instead of reading lines\n"
+         "  --pace realtime     bus/SocketCAN mode: simulated time follows wall time (default)\n"
+         "  --pace lockstep:S   bus/SocketCAN mode: advance S simulated seconds per received frame\n"
+         "  --duration S        bus/SocketCAN mode: stop after S wall seconds (default: at SIGINT/SIGTERM)\n";
 }
 
 std::optional<double> number(const char* s) {
@@ -80,8 +91,16 @@ std::optional<Options> parse_args(int argc, char** argv) {
     if (a == "--id") {
       const char* v = value();
       const auto n = v ? number(v) : std::nullopt;
-      if (!n || *n < 1 || *n > 126 || *n != static_cast<int>(*n)) return std::nullopt;
-      o.id = static_cast<int>(*n);
+      if (!n || *n < 1 || *n > 126 || *n != static_cast<int>(*n)) {
+        std::cerr << "focrt-fw-sim: --id: expected an integer 1..126, got '" << (v ? v : "") << "'\n";
+        return std::nullopt;
+      }
+      const int id = static_cast<int>(*n);
+      if (std::find(o.ids.begin(), o.ids.end(), id) != o.ids.end()) {
+        std::cerr << "focrt-fw-sim: --id " << id << " given twice (each controller needs its own id)\n";
+        return std::nullopt;
+      }
+      o.ids.push_back(id);
     } else if (a == "--dt") {
       const char* v = value();
       const auto n = v ? number(v) : std::nullopt;
@@ -113,6 +132,10 @@ std::optional<Options> parse_args(int argc, char** argv) {
       const char* v = value();
       if (!v) return std::nullopt;
       o.bus = v;
+    } else if (a == "--can") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.can_iface = v;
     } else if (a == "--pace") {
       const char* v = value();
       if (!v) return std::nullopt;
@@ -140,6 +163,15 @@ std::optional<Options> parse_args(int argc, char** argv) {
     } else {
       o.input = a;
     }
+  }
+  if (!o.bus.empty() && !o.can_iface.empty()) {
+    std::cerr << "focrt-fw-sim: --bus and --can exclude each other\n";
+    return std::nullopt;
+  }
+  if (o.ids.empty()) o.ids.push_back(1);
+  if (o.ids.size() > 1 && o.bus.empty() && o.can_iface.empty()) {
+    std::cerr << "focrt-fw-sim: several --id need --bus or --can (line mode drives one controller)\n";
+    return std::nullopt;
   }
   return o;
 }
@@ -211,51 +243,87 @@ int run_lines(Controller& c, const Options& o, std::istream& in) {
   return 0;
 }
 
-int run_bus(Controller& c, const Options& o) {
+// Serves every controller on `bus` until SIGINT/SIGTERM or --duration. Each received frame goes to every
+// controller (each answers only its own id and broadcast); each reply goes back out on the bus.
+constexpr double kMaxCatchUp_s = 0.005;
+
+int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>> controllers,
+              const Options& o, const std::string& what) {
+  // Frames for our ids and broadcast, either id format (the destination is the low 7 bits).
+  std::vector<focrt::can::Filter> filters;
+  for (const auto& c : controllers) filters.push_back({c->id(), 0x7f, false, false});
+  filters.push_back({0x7f, 0x7f, false, false});
+  if (bus.set_filters(filters) != focrt::can::Status::kOk) {
+    std::cerr << "focrt-fw-sim: cannot set filters on " << what << "\n";
+    return 1;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::cerr << "focrt-fw-sim: id";
+  for (const auto& c : controllers) std::cerr << " " << static_cast<int>(c->id());
+  std::cerr << " serving " << what << " (" << (o.lockstep ? "lockstep" : "realtime") << ")\n";
+  const auto start = std::chrono::steady_clock::now();
+  std::uint64_t frames = 0;
+  std::uint64_t replies = 0;
+  std::uint64_t send_failures = 0;
+  while (!g_stop.load()) {
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o.duration_s > 0 && wall_s >= o.duration_s) break;
+    if (!o.lockstep) {
+      // Catch up to wall time, at most kMaxCatchUp_s per pass so frames keep being served on a machine
+      // too slow for real time (simulated time then falls behind wall time; the summary shows by how much).
+      for (const auto& c : controllers) c->advance(std::min(wall_s - c->time_s(), kMaxCatchUp_s));
+    }
+    focrt::can::Received rx;
+    const auto st = bus.receive(rx, std::chrono::microseconds(500));
+    if (st == focrt::can::Status::kTimeout) continue;
+    if (st != focrt::can::Status::kOk) {
+      std::cerr << "focrt-fw-sim: receive on " << what << " failed: " << focrt::can::to_string(st) << "\n";
+      return 1;
+    }
+    if (rx.is_error) continue;
+    ++frames;
+    for (const auto& c : controllers) {
+      if (const auto reply = c->on_frame(rx.frame)) {
+        const auto s = bus.send(*reply);
+        if (s == focrt::can::Status::kOk) {
+          ++replies;
+        } else if (send_failures++ == 0) {
+          std::cerr << "focrt-fw-sim: reply from id " << static_cast<int>(c->id())
+                    << " not sent: " << focrt::can::to_string(s) << " (further failures only counted)\n";
+        }
+      }
+    }
+    if (o.lockstep) {
+      for (const auto& c : controllers) c->advance(o.lockstep_s);
+    }
+  }
+  std::cerr << "focrt-fw-sim: " << frames << " frames, " << replies << " replies";
+  if (send_failures > 0) std::cerr << ", " << send_failures << " replies not sent";
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cerr << ", simulated " << controllers.front()->time_s() << " s in " << wall_s << " s\n";
+  return 0;
+}
+
+int run_bus(std::span<const std::unique_ptr<Controller>> controllers, const Options& o) {
   auto opened = focrt::can::SimBus::open(o.bus);
   if (!opened.bus) {
     std::cerr << "focrt-fw-sim: cannot open SimBus '" << o.bus << "': " << opened.error << "\n";
     return 1;
   }
-  focrt::can::Bus& bus = *opened.bus;
-  // Frames for this id and broadcast, either id format (the destination is the low 7 bits).
-  const focrt::can::Filter filters[] = {
-      {static_cast<std::uint32_t>(o.id), 0x7f, false, false},
-      {0x7f, 0x7f, false, false},
-  };
-  if (bus.set_filters(filters) != focrt::can::Status::kOk) {
-    std::cerr << "focrt-fw-sim: cannot set filters\n";
+  return serve_bus(*opened.bus, controllers, o, "SimBus '" + o.bus + "'");
+}
+
+int run_socketcan(std::span<const std::unique_ptr<Controller>> controllers, const Options& o) {
+  focrt::can::SocketCanConfig cfg;
+  cfg.interface = o.can_iface;
+  auto opened = focrt::can::SocketCan::open(cfg);
+  if (!opened.bus) {
+    std::cerr << "focrt-fw-sim: cannot open SocketCAN interface '" << o.can_iface << "': " << opened.error
+              << "\n";
     return 1;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::cerr << "focrt-fw-sim: id " << o.id << " serving SimBus '" << o.bus << "' ("
-            << (o.lockstep ? "lockstep" : "realtime") << ")\n";
-  const auto start = std::chrono::steady_clock::now();
-  std::uint64_t frames = 0;
-  std::uint64_t replies = 0;
-  while (!g_stop.load()) {
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (o.duration_s > 0 && wall_s >= o.duration_s) break;
-    if (!o.lockstep) c.advance(wall_s - c.time_s());  // catch up to wall time
-    focrt::can::Received rx;
-    const auto st = bus.receive(rx, std::chrono::microseconds(500));
-    if (st == focrt::can::Status::kTimeout) continue;
-    if (st != focrt::can::Status::kOk) {
-      std::cerr << "focrt-fw-sim: receive failed: " << focrt::can::to_string(st) << "\n";
-      return 1;
-    }
-    if (rx.is_error) continue;
-    ++frames;
-    if (const auto reply = c.on_frame(rx.frame)) {
-      const auto s = bus.send(*reply);
-      if (s == focrt::can::Status::kOk) ++replies;
-    }
-    if (o.lockstep) c.advance(o.lockstep_s);
-  }
-  std::cerr << "focrt-fw-sim: " << frames << " frames, " << replies << " replies, simulated " << c.time_s()
-            << " s\n";
-  return 0;
+  return serve_bus(*opened.bus, controllers, o, "SocketCAN '" + o.can_iface + "'");
 }
 
 }  // namespace
@@ -272,21 +340,32 @@ int main(int argc, char** argv) {
     std::cerr << "focrt-fw-sim: unknown motor '" << o.motor << "' (x4114, gimbal4822, ipm)\n";
     return 2;
   }
-  auto cfg = host::controller_config_for<Real>(static_cast<std::uint8_t>(o.id), *motor);
-  cfg.sil.vbus_V = static_cast<Real>(o.vbus_V);
-  std::vector<std::uint8_t> flash;
-  if (!o.flash_file.empty()) {
-    flash = read_flash_file(o.flash_file);
-    if (!flash.empty()) cfg.flash_image = std::span<const std::uint8_t>(flash);
+  // One controller per id, each with its own flash (FILE, or FILE.N for id N when there are several).
+  std::vector<std::unique_ptr<Controller>> controllers;
+  std::vector<std::string> flash_files;
+  for (const int id : o.ids) {
+    auto cfg = host::controller_config_for<Real>(static_cast<std::uint8_t>(id), *motor);
+    cfg.sil.vbus_V = static_cast<Real>(o.vbus_V);
+    std::string flash_file = o.flash_file;
+    if (!flash_file.empty() && o.ids.size() > 1) flash_file += "." + std::to_string(id);
+    std::vector<std::uint8_t> flash;
+    if (!flash_file.empty()) {
+      flash = read_flash_file(flash_file);
+      if (!flash.empty()) cfg.flash_image = std::span<const std::uint8_t>(flash);
+    }
+    controllers.push_back(std::make_unique<Controller>(cfg));
+    if (!flash.empty() && controllers.back()->boot_load() != focrt::fw::can::FlashLoad::kOk) {
+      std::cerr << "focrt-fw-sim: flash image in " << flash_file << " not used ("
+                << focrt::fw::can::to_string(controllers.back()->boot_load()) << "), booted with defaults\n";
+    }
+    flash_files.push_back(flash_file);
   }
-  Controller c(cfg);
-  if (!flash.empty() && c.boot_load() != focrt::fw::can::FlashLoad::kOk) {
-    std::cerr << "focrt-fw-sim: flash image in " << o.flash_file << " not used ("
-              << focrt::fw::can::to_string(c.boot_load()) << "), booted with defaults\n";
-  }
+  Controller& c = *controllers.front();
   int rc = 0;
   if (!o.bus.empty()) {
-    rc = run_bus(c, o);
+    rc = run_bus(controllers, o);
+  } else if (!o.can_iface.empty()) {
+    rc = run_socketcan(controllers, o);
   } else if (o.input == "-") {
     rc = run_lines(c, o, std::cin);
   } else {
@@ -298,9 +377,11 @@ int main(int argc, char** argv) {
     rc = run_lines(c, o, f);
   }
   std::cout.flush();
-  if (!o.flash_file.empty() && !write_flash_file(o.flash_file, c.flash_bytes())) {
-    std::cerr << "focrt-fw-sim: cannot write " << o.flash_file << "\n";
-    return 1;
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    if (!flash_files[i].empty() && !write_flash_file(flash_files[i], controllers[i]->flash_bytes())) {
+      std::cerr << "focrt-fw-sim: cannot write " << flash_files[i] << "\n";
+      rc = 1;
+    }
   }
   return rc;
 }

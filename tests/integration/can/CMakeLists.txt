@@ -21,6 +21,15 @@ if(FOCRT_GTEST_STATIC AND can_sources)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_socketcan_qemu.sh
                    --binary $<TARGET_FILE:can_socketcan_static> --cache ${qemu_cache})
   set_tests_properties(can_socketcan_qemu PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 400)
+
+  # focrt-fw-sim serving ids 1 and 2 on vcan0 inside the same kernel, driven by can-utils only.
+  if(TARGET focrt-fw-sim)
+    add_test(NAME fw_sim_socketcan_qemu
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu/run_socketcan_qemu.sh
+                     --guest-script ${CMAKE_CURRENT_SOURCE_DIR}/qemu/fw_sim_guest.sh
+                     --include $<TARGET_FILE:focrt-fw-sim> --cache ${qemu_cache} --timeout 360)
+    set_tests_properties(fw_sim_socketcan_qemu PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 400)
+  endif()
 else()
   message(WARNING "libgtest.a not found: the SocketCAN QEMU test is not built (install libgtest-dev)")
 endif()

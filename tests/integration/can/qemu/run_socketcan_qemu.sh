@@ -1,28 +1,56 @@
 #!/usr/bin/env bash
-# Runs the static SocketCAN test program against a real kernel CAN stack with vcan.
+# Runs programs against a real kernel CAN stack with vcan.
 #   run_socketcan_qemu.sh --binary PATH --cache DIR [--timeout SECONDS]
-# Where this kernel has PF_CAN and vcan can be created, the program runs natively. Otherwise a Debian
-# kernel (linux-image-<abi>-amd64-unsigned, fetched once with apt-get download into DIR) boots under
+#   run_socketcan_qemu.sh --guest-script FILE --cache DIR [--include PATH]... [--tool NAME]...
+#                         [--file SRC[:DEST]]... [--memory MB] [--smp N] [--timeout SECONDS]
+# --binary: the static SocketCAN test program (gtest). Where this kernel has PF_CAN and vcan can be
+# created, it runs natively. Otherwise, and always with --guest-script, a Debian kernel
+# (linux-image-<abi>-amd64-unsigned, fetched once with apt-get download into DIR) boots under
 # qemu-system-x86_64 with an initramfs of busybox-static, the can-dev/vcan/can/can-raw modules, can-utils'
-# candump with its libraries, and the test program; /init creates vcan0 (MTU 72), runs the tests and prints
-# a result marker on the serial console, which this script checks.
+# candump and cansend with their libraries, and the programs; /init creates vcan0 (MTU 72), runs the test
+# program (--binary) or /guest.sh (--guest-script, a busybox sh script that may create more interfaces)
+# and prints its exit status as the result marker on the serial console, which this script checks.
+#   --include PATH     an executable for /bin/<its name>; a dynamic one comes with its ldd libraries
+#   --tool NAME        a program from this host's PATH, the same way (candump and cansend always come)
+#   --file SRC[:DEST]  a data file, at DEST in the guest (default /data/<its name>)
+#   --memory MB, --smp N   guest memory (default 512) and CPUs (default 1)
 set -euo pipefail
 
-binary= cache= timeout_s=240
+usage() {
+  echo "usage: $0 --binary PATH --cache DIR [--timeout S]" >&2
+  echo "       $0 --guest-script FILE --cache DIR [--include PATH]... [--tool NAME]... [--file SRC[:DEST]]..." >&2
+  echo "          [--memory MB] [--smp N] [--timeout S]" >&2
+  exit 2
+}
+binary= cache= timeout_s=240 guest_script= memory_mb=512 smp=1
+includes=() tools=(candump cansend) files=()
 while (($#)); do
+  (($# >= 2)) || usage
   case $1 in
     --binary) binary=$2; shift 2 ;;
     --cache) cache=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
-    *) echo "usage: $0 --binary PATH --cache DIR [--timeout S]" >&2; exit 2 ;;
+    --guest-script) guest_script=$2; shift 2 ;;
+    --include) includes+=("$2"); shift 2 ;;
+    --tool) tools+=("$2"); shift 2 ;;
+    --file) files+=("$2"); shift 2 ;;
+    --memory) memory_mb=$2; shift 2 ;;
+    --smp) smp=$2; shift 2 ;;
+    *) usage ;;
   esac
 done
-[[ -x $binary && -n $cache ]] || { echo "usage: $0 --binary PATH --cache DIR" >&2; exit 2; }
+[[ -n $cache ]] || usage
+[[ -n $binary || -n $guest_script ]] || usage
+[[ -z $binary || -x $binary ]] || { echo "$0: --binary $binary is not an executable" >&2; exit 2; }
+[[ -z $guest_script || -f $guest_script ]] || { echo "$0: --guest-script $guest_script not found" >&2; exit 2; }
+for f in "${includes[@]}"; do
+  [[ -x $f ]] || { echo "$0: --include $f is not an executable" >&2; exit 2; }
+done
 here=$(cd "$(dirname "$0")" && pwd)
 start_ns=$(date +%s%N)
 log() { printf '[socketcan-qemu] %s\n' "$*" >&2; }
 
-if "$binary" --probe 2>/dev/null; then
+if [[ -n $binary && -z $guest_script ]] && "$binary" --probe 2>/dev/null; then
   log "this kernel has PF_CAN and vcan: running natively"
   exec "$binary"
 fi
@@ -86,7 +114,7 @@ if [[ ! -s $kernel ]] || ((!have_modules)); then
   mkdir -p "$moddir.tmp"
   for m in "${modules[@]}"; do
     f=$(find "$cache/root/lib/modules" -name "$m.ko*" | head -1)
-    [[ -n $f ]] || { log "module $m missing from $pkg"; exit 1; }
+    [[ -n $f ]] || { log "module $m missing from the kernel package"; exit 1; }
     case $f in
       *.ko.xz) xz -dc "$f" >"$moddir.tmp/$m.ko" ;;
       *.ko.zst) zstd -dqc "$f" >"$moddir.tmp/$m.ko" ;;
@@ -104,16 +132,38 @@ root="$work/root"
 mkdir -p "$root"/{bin,dev,proc,sys,tmp,lib/modules}
 cp "$busybox" "$root/bin/busybox"
 cp "$moddir"/*.ko "$root/lib/modules/"
-cp "$binary" "$root/bin/can_socketcan_static"
-# can-utils' candump is dynamically linked: bring it with its libraries.
-if command -v candump >/dev/null; then
-  cd_bin=$(command -v candump)
-  cp "$cd_bin" "$root/bin/candump"
-  for lib in $(ldd "$cd_bin" | grep -o '/[^ ]*'); do
-    mkdir -p "$root$(dirname "$lib")"
-    cp -L "$lib" "$root$lib"
-  done
-fi
+# An executable at /bin/<name>; a dynamically linked one brings its libraries (ldd) at their host paths.
+install_program() {
+  local src=$1 name=$2 lib
+  cp -L "$src" "$root/bin/$name"
+  if ldd "$src" >/dev/null 2>&1; then
+    for lib in $(ldd "$src" | grep -o '/[^ ]*'); do
+      [[ -e $root$lib ]] && continue
+      mkdir -p "$root$(dirname "$lib")"
+      cp -L "$lib" "$root$lib"
+    done
+  fi
+}
+[[ -z $binary ]] || install_program "$binary" can_socketcan_static
+for f in "${includes[@]}"; do install_program "$f" "$(basename "$f")"; done
+for t in "${tools[@]}"; do
+  # can-utils is optional for the gtest program; everything else named must exist.
+  if p=$(command -v "$t"); then
+    install_program "$p" "$t"
+  elif [[ -n $guest_script ]]; then
+    log "missing $t on this host"
+    exit 1
+  fi
+done
+for spec in "${files[@]}"; do
+  src=${spec%%:*}
+  dest=/data/$(basename "$src")
+  [[ $spec == *:* ]] && dest=${spec#*:}
+  [[ -f $src ]] || { log "--file $src not found"; exit 1; }
+  mkdir -p "$root$(dirname "$dest")"
+  cp -L "$src" "$root$dest"
+done
+[[ -z $guest_script ]] || { cp "$guest_script" "$root/guest.sh" && chmod +x "$root/guest.sh"; }
 cp "$here/init" "$root/init"
 chmod +x "$root/init"
 if command -v cpio >/dev/null; then
@@ -125,7 +175,7 @@ fi
 log "booting $(basename "$kernel") under qemu-system-x86_64"
 rc=0
 # Two emulated SJA1000 controllers (kvaser_pci) on one QEMU CAN bus become can0 and can1.
-timeout "$timeout_s" qemu-system-x86_64 -m 512 -nographic -no-reboot -no-user-config -nodefaults -serial stdio \
+timeout "$timeout_s" qemu-system-x86_64 -m "$memory_mb" -smp "$smp" -nographic -no-reboot -no-user-config -nodefaults -serial stdio \
   -object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0 \
   -kernel "$kernel" -initrd "$work/initrd.cpio" -append "console=ttyS0 quiet panic=-1" \
   </dev/null >"$work/console.raw" 2>&1 || rc=$?
