@@ -1,14 +1,20 @@
 // focrt-fw-sim: simulated motor controllers — the SIL firmware with its CAN register server, console and
 // simulated flash — driven by CAN frames.
-//   Replay/script mode (default): reads one frame per line from FILE or stdin (candump log, cansend or
-//   fdcanusb `can send` form, plus `wait SECONDS` and '#' comments), feeds each to the controller at the
-//   current simulated instant and prints the replies in the style of the input line. Simulated time
-//   advances by --dt per frame line, or by the candump timestamps (--timing log).
-//   Bus mode (--bus NAME) or SocketCAN mode (--can IFACE): attaches to a libs/can SimBus or a SocketCAN
-//   interface and serves frames for every --id given (one controller each, with its own flash), either paced
-//   to wall time (--pace realtime) or advancing a fixed simulated time per received frame (--pace
-//   lockstep:S). Frames for none of the ids are not received; replies go out on the same bus.
-// Exit status: 0 on success, 1 on malformed input (the message names the line and the field), 2 on usage.
+//   Line mode (default; firmware/can/host line_session.hpp): one line at a time — the fdcanusb protocol
+//   (`can send 8001 <hex> BF`, `can on`, `conf get can.bitrate`, optional ` *XX` checksums), candump log
+//   or cansend frames, `wait SECONDS`, '#' comments — each answered as the fdcanusb answers it or in the
+//   frame's own style. A script (FILE, or stdin that is not a terminal) advances simulated time by --dt per
+//   frame line or by the candump timestamps (--timing log). A terminal on stdin, or --pty (a pseudo-terminal
+//   whose path is printed, opened by a client as a USB fdcanusb), is served in real time until EOF
+//   (terminal), SIGINT/SIGTERM or --duration. A bad line is answered ERR and counted; it never ends the
+//   session. Bus mode (--bus NAME) or SocketCAN mode (--can IFACE): attaches to a libs/can SimBus or a
+//   SocketCAN interface and serves frames for every --id given (one controller each, with its own flash),
+//   either paced to wall time (--pace realtime) or advancing a fixed simulated time per received frame
+//   (--pace lockstep:S). Frames for none of the ids are not received; replies go out on the same bus.
+// Exit status: 0 on success, 1 when a script had refused lines (each named on stderr with its line and field)
+// or the bus failed, 2 on usage.
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -27,7 +33,7 @@
 
 #include "focrt/can/sim_bus.hpp"
 #include "focrt/can/socket_can.hpp"
-#include "focrt/fw/can/host/frame_text.hpp"
+#include "focrt/fw/can/host/line_session.hpp"
 #include "focrt/fw/can/host/simulated_controller.hpp"
 #include "focrt/motor/presets.hpp"
 
@@ -48,8 +54,10 @@ struct Options {
   bool log_timing = false;
   std::string motor = "x4114";
   double vbus_V = 24.0;
+  double pwm_rate_Hz = 40000.0;  // the SIL's PWM/ISR rate (plant and servo alike)
   std::string flash_file;
   std::string input = "-";
+  bool pty = false;  // serve the line protocol on a new pseudo-terminal
   std::string bus;
   std::string can_iface;
   bool lockstep = false;
@@ -60,15 +68,20 @@ struct Options {
 void usage() {
   std::cerr
       << "usage: focrt-fw-sim [options] [FILE|-]\n"
+         "       focrt-fw-sim --pty [options]\n"
          "       focrt-fw-sim --bus NAME | --can IFACE [--id N]... [options]\n"
          "  --id N              controller CAN id, 1..126 (default 1); bus and SocketCAN modes take\n"
          "                      several (one controller each, all on the one bus)\n"
          "  --motor NAME        x4114 | gimbal4822 | ipm (default x4114)\n"
          "  --vbus V            bus voltage (default 24)\n"
+         "  --pwm-rate HZ       simulated PWM/ISR rate, 15000..60000 (default 40000): lower costs less\n"
+         "                      CPU per simulated second (servo.pwm_rate_hz's range)\n"
          "  --flash FILE        load the simulated flash from FILE at boot, save it back at exit\n"
          "                      (with several ids: FILE.N for id N)\n"
          "  --dt S              simulated seconds per frame line (default 0.001)\n"
          "  --timing log        advance by the candump timestamps instead of --dt\n"
+         "  --pty               serve the fdcanusb line protocol on a new pseudo-terminal (its path is\n"
+         "                      printed) in real time, until SIGINT/SIGTERM or --duration\n"
          "  --bus NAME          serve a SimBus instead of reading lines\n"
          "  --can IFACE         serve a SocketCAN interface (CAN-FD, MTU 72) instead of reading lines\n"
          "  --pace realtime     bus/SocketCAN mode: simulated time follows wall time (default)\n"
@@ -124,10 +137,20 @@ std::optional<Options> parse_args(int argc, char** argv) {
       const auto n = v ? number(v) : std::nullopt;
       if (!n || !(*n > 0)) return std::nullopt;
       o.vbus_V = *n;
+    } else if (a == "--pwm-rate") {
+      const char* v = value();
+      const auto n = v ? number(v) : std::nullopt;
+      if (!n || !(*n >= 15000.0 && *n <= 60000.0)) {
+        std::cerr << "focrt-fw-sim: --pwm-rate: expected 15000..60000 Hz, got '" << (v ? v : "") << "'\n";
+        return std::nullopt;
+      }
+      o.pwm_rate_Hz = *n;
     } else if (a == "--flash") {
       const char* v = value();
       if (!v) return std::nullopt;
       o.flash_file = v;
+    } else if (a == "--pty") {
+      o.pty = true;
     } else if (a == "--bus") {
       const char* v = value();
       if (!v) return std::nullopt;
@@ -168,6 +191,10 @@ std::optional<Options> parse_args(int argc, char** argv) {
     std::cerr << "focrt-fw-sim: --bus and --can exclude each other\n";
     return std::nullopt;
   }
+  if (o.pty && (!o.bus.empty() || !o.can_iface.empty() || o.input != "-")) {
+    std::cerr << "focrt-fw-sim: --pty serves lines on the pseudo-terminal (no --bus, --can or FILE)\n";
+    return std::nullopt;
+  }
   if (o.ids.empty()) o.ids.push_back(1);
   if (o.ids.size() > 1 && o.bus.empty() && o.can_iface.empty()) {
     std::cerr << "focrt-fw-sim: several --id need --bus or --can (line mode drives one controller)\n";
@@ -195,57 +222,49 @@ bool write_flash_file(const std::string& path, std::span<const std::uint8_t> byt
   return static_cast<bool>(f);
 }
 
-int run_lines(Controller& c, const Options& o, std::istream& in) {
-  std::string text;
-  std::size_t line_no = 0;
-  std::optional<std::int64_t> t0_us;    // first candump timestamp (the simulated clock's origin)
-  std::optional<std::int64_t> last_us;  // previous candump timestamp
-  while (std::getline(in, text)) {
-    ++line_no;
-    const host::LineParse p = host::parse_input_line(text, line_no);
-    if (!p.line) {
-      std::cerr << "focrt-fw-sim: " << p.error.to_string() << "\n";
-      return 1;
+// Line mode: a script from FILE or a pipe, a terminal on stdin, or a pseudo-terminal (--pty).
+int run_lines(Controller& c, const Options& o) {
+  host::ControllerFrameServer<Controller> server(c);
+  const bool terminal = !o.pty && o.input == "-" && ::isatty(STDIN_FILENO) == 1;
+  if (!o.pty && !terminal) {
+    const host::LineSessionOptions lo{o.dt_s, o.log_timing};
+    if (o.input == "-") return host::run_script(server, lo, std::cin, std::cout, std::cerr);
+    std::ifstream f(o.input);
+    if (!f) {
+      std::cerr << "focrt-fw-sim: cannot open " << o.input << "\n";
+      return 2;
     }
-    const host::InputLine& l = *p.line;
-    if (l.kind == host::InputLine::Kind::kNothing) continue;
-    if (l.kind == host::InputLine::Kind::kWait) {
-      c.advance(l.wait_s);
-      continue;
-    }
-    if (l.style == host::LineStyle::kCandump && o.log_timing) {
-      if (!t0_us) t0_us = l.time_us;
-      if (last_us && l.time_us < *last_us) {
-        std::cerr << "focrt-fw-sim: line " << line_no << ": timestamp: earlier than the previous line\n";
-        return 1;
-      }
-      if (last_us) c.advance(static_cast<double>(l.time_us - *last_us) * 1e-6);
-      last_us = l.time_us;
-    }
-    if (!t0_us && l.style == host::LineStyle::kCandump) t0_us = l.time_us;
-    const auto reply = c.on_frame(l.frame);
-    if (c.last_result().addressed && !c.last_result().parse.ok()) {
-      std::cerr << "focrt-fw-sim: line " << line_no
-                << ": frame not applied: " << focrt::protocol::to_string(c.last_result().parse.error)
-                << " at byte " << c.last_result().parse.offset << "\n";
-    }
-    if (l.style == host::LineStyle::kFdcanusb) std::cout << "OK\n";
-    if (reply) {
-      const std::int64_t now_us = (l.style == host::LineStyle::kCandump && o.log_timing)
-                                      ? l.time_us
-                                      : t0_us.value_or(0) + std::llround(c.time_s() * 1e6);
-      std::cout << host::format_frame_line(l.style, *reply, now_us,
-                                           l.interface.empty() ? "can0" : l.interface)
-                << "\n";
-    }
-    if (!o.log_timing || l.style != host::LineStyle::kCandump) c.advance(o.dt_s);
+    return host::run_script(server, lo, f, std::cout, std::cerr);
   }
-  return 0;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  host::RealtimeOptions ro;
+  ro.duration_s = o.duration_s;
+  ro.stop = &g_stop;
+  if (terminal) {
+    std::cerr << "focrt-fw-sim: id " << o.ids.front()
+              << " on this terminal in real time: fdcanusb lines (can send 8001 <hex> BF), Ctrl-D ends\n";
+    return host::serve_realtime(server, ro, std::cerr);
+  }
+  const auto pty = host::Pty::open();
+  if (!pty.ok()) {
+    std::cerr << "focrt-fw-sim: cannot create a pseudo-terminal: " << pty.error() << "\n";
+    return 1;
+  }
+  ro.in_fd = pty.master();
+  ro.out_fd = pty.master();
+  ro.eol = "\r\n";
+  ro.end_at_eof = false;
+  std::cerr << "focrt-fw-sim: fdcanusb on " << pty.path() << " (id " << o.ids.front() << ")" << std::endl;
+  return host::serve_realtime(server, ro, std::cerr);
 }
 
 // Serves every controller on `bus` until SIGINT/SIGTERM or --duration. Each received frame goes to every
-// controller (each answers only its own id and broadcast); each reply goes back out on the bus.
-constexpr double kMaxCatchUp_s = 0.005;
+// controller (each answers only its own id and broadcast); each reply goes back out on the bus. Realtime
+// pace: every frame already queued is served before the next catch-up step, and a step is at most
+// kMaxCatchUp_s of simulated time, so on a machine too slow for real time (an emulated guest) a reply
+// waits for at most one step's work, not one step per frame queued ahead of it.
+constexpr double kMaxCatchUp_s = 0.001;
 
 int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>> controllers,
               const Options& o, const std::string& what) {
@@ -266,16 +285,18 @@ int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>>
   std::uint64_t frames = 0;
   std::uint64_t replies = 0;
   std::uint64_t send_failures = 0;
+  bool draining = false;  // the last receive returned a frame: serve the queue before advancing
   while (!g_stop.load()) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.duration_s > 0 && wall_s >= o.duration_s) break;
-    if (!o.lockstep) {
+    if (!o.lockstep && !draining) {
       // Catch up to wall time, at most kMaxCatchUp_s per pass so frames keep being served on a machine
       // too slow for real time (simulated time then falls behind wall time; the summary shows by how much).
       for (const auto& c : controllers) c->advance(std::min(wall_s - c->time_s(), kMaxCatchUp_s));
     }
     focrt::can::Received rx;
-    const auto st = bus.receive(rx, std::chrono::microseconds(500));
+    const auto st = bus.receive(rx, std::chrono::microseconds(draining ? 0 : 500));
+    draining = st == focrt::can::Status::kOk && !o.lockstep;
     if (st == focrt::can::Status::kTimeout) continue;
     if (st != focrt::can::Status::kOk) {
       std::cerr << "focrt-fw-sim: receive on " << what << " failed: " << focrt::can::to_string(st) << "\n";
@@ -344,7 +365,8 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<Controller>> controllers;
   std::vector<std::string> flash_files;
   for (const int id : o.ids) {
-    auto cfg = host::controller_config_for<Real>(static_cast<std::uint8_t>(id), *motor);
+    auto cfg = host::controller_config_for<Real>(static_cast<std::uint8_t>(id), *motor,
+                                                 static_cast<Real>(o.pwm_rate_Hz));
     cfg.sil.vbus_V = static_cast<Real>(o.vbus_V);
     std::string flash_file = o.flash_file;
     if (!flash_file.empty() && o.ids.size() > 1) flash_file += "." + std::to_string(id);
@@ -366,15 +388,9 @@ int main(int argc, char** argv) {
     rc = run_bus(controllers, o);
   } else if (!o.can_iface.empty()) {
     rc = run_socketcan(controllers, o);
-  } else if (o.input == "-") {
-    rc = run_lines(c, o, std::cin);
   } else {
-    std::ifstream f(o.input);
-    if (!f) {
-      std::cerr << "focrt-fw-sim: cannot open " << o.input << "\n";
-      return 2;
-    }
-    rc = run_lines(c, o, f);
+    rc = run_lines(c, o);
+    if (rc == 2) return 2;
   }
   std::cout.flush();
   for (std::size_t i = 0; i < controllers.size(); ++i) {

@@ -7,3 +7,8 @@ focrt_add_gtest(NAME test_fw_sim_replay LABEL integration SOURCES replay_test.cp
 target_compile_definitions(test_fw_sim_replay PRIVATE FOCRT_FW_SIM="$<TARGET_FILE:focrt-fw-sim>"
                            FOCRT_REPLAY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/replay")
 add_dependencies(test_fw_sim_replay focrt-fw-sim)
+# A client written from the published fdcanusb protocol opens focrt-fw-sim --pty as it would a USB fdcanusb.
+find_program(FOCRT_PYTHON3 python3 REQUIRED)
+add_test(NAME fw_sim_fdcanusb_pty
+         COMMAND ${FOCRT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fdcanusb_pty_client.py $<TARGET_FILE:focrt-fw-sim>)
+set_tests_properties(fw_sim_fdcanusb_pty PROPERTIES LABELS integration TIMEOUT 120)

@@ -122,13 +122,20 @@ TEST(FwSimReplay, FdcanusbConsoleScriptAnswersConfGet) {
   const ToolRun run = run_tool(kDir + "/console.fdcanusb");
   ASSERT_EQ(run.status, 0);
   const auto lines = lines_of(run.out);
-  // fdcanusb answers every `can send` with OK; replies are `rcv ID HEX`.
+  // fdcanusb answers every `can send` with OK; replies are `rcv ID HEX FLAGS` (README "USB CDC Protocol").
   ASSERT_EQ(lines.size(), 6u) << run.out;
   EXPECT_EQ(lines[0], "OK");
   std::string text;
   for (const auto& l : lines) {
-    if (l.rfind("rcv 100 ", 0) != 0) continue;
-    const std::string hex = l.substr(8);
+    if (l.rfind("rcv ", 0) != 0) continue;
+    std::istringstream fields(l.substr(4));
+    std::string id;
+    std::string hex;
+    fields >> id >> hex;
+    EXPECT_EQ(std::stoul(id, nullptr, 16), 0x100u) << l;
+    std::vector<std::string> flags;
+    for (std::string f; fields >> f;) flags.push_back(f);
+    EXPECT_EQ(flags, (std::vector<std::string>{"E", "B", "F", "r"})) << l;  // extended, BRS, FD, data
     std::vector<std::uint8_t> bytes;
     for (std::size_t i = 0; i + 1 < hex.size(); i += 2)
       bytes.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
@@ -142,11 +149,13 @@ TEST(FwSimReplay, FdcanusbConsoleScriptAnswersConfGet) {
   EXPECT_EQ(text, std::to_string(static_cast<int>(kp)) + "\r\n");
 }
 
-TEST(FwSimReplay, MalformedInputNamesTheLineAndField) {
+// A script goes on past a malformed line (answered ERR as the fdcanusb answers it, named on stderr with its
+// line and field) and exits 1 at the end.
+TEST(FwSimReplay, MalformedInputNamesTheLineAndFieldAndTheScriptGoesOn) {
   const std::string path = ::testing::TempDir() + "/fwsim_bad.txt";
   {
     std::ofstream f(path);
-    f << "can send 8001 140400130d\n# fine so far\ncan send 8001 14040\n";
+    f << "can send 8001 140400130d\n# fine so far\ncan send 8001 14040\ncan send 8001 140400130d\n";
   }
   const std::string cmd = std::string(FOCRT_FW_SIM) + " " + path + " 2>&1 >/dev/null";
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -156,6 +165,13 @@ TEST(FwSimReplay, MalformedInputNamesTheLineAndField) {
   const int status = ::pclose(p);
   EXPECT_NE(status, 0);
   EXPECT_NE(std::string(buf, n).find("line 3: data:"), std::string::npos) << std::string(buf, n);
+  const ToolRun run = run_tool(path);
+  EXPECT_NE(run.status, 0);
+  const auto lines = lines_of(run.out);
+  ASSERT_EQ(lines.size(), 5u) << run.out;  // OK rcv, ERR, OK rcv
+  EXPECT_EQ(lines[2], "ERR data invalid length");
+  EXPECT_EQ(lines[3], "OK");
+  EXPECT_EQ(lines[4].rfind("rcv 0100 24", 0), 0u) << lines[4];
 }
 
 namespace {
@@ -182,7 +198,7 @@ TEST(FwSimReplay, FlashFileKeepsConfWriteAcrossRuns) {
   ASSERT_EQ(run_tool("--flash " + flash + " " + first).status, 0);
   const ToolRun r = run_tool("--flash " + flash + " " + second);
   ASSERT_EQ(r.status, 0);
-  // rcv 100 41 01 LEN "4.5\r\n"
-  EXPECT_NE(r.out.find("rcv 100 410105342e350d0a"), std::string::npos) << r.out;
+  // rcv 0100 41 01 LEN "4.5\r\n" (the fdcanusb writes upper-case hex, the id in whole bytes)
+  EXPECT_NE(r.out.find("rcv 0100 410105342E350D0A"), std::string::npos) << r.out;
   std::remove(flash.c_str());
 }

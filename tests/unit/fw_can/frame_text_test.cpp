@@ -26,24 +26,6 @@ TEST(FwCanFrameText, ParsesTheCansendForm) {
   EXPECT_FALSE(p.line->frame.brs);
 }
 
-TEST(FwCanFrameText, ParsesFdcanusbSendAndPadsToAnFdLength) {
-  const auto p = parse_input_line("can send 8001 01000a07206000200150ff140400130d", 2);
-  ASSERT_TRUE(p.line) << p.error.to_string();
-  EXPECT_EQ(p.line->style, LineStyle::kFdcanusb);
-  EXPECT_EQ(p.line->frame.id, 0x8001u);
-  EXPECT_TRUE(p.line->frame.extended);
-  ASSERT_EQ(p.line->frame.len, 16);  // 16 bytes already a CAN-FD length
-  EXPECT_EQ(p.line->frame.data[15], 0x0d);
-  const auto q = parse_input_line("can send 8001 0100000102", 2);  // 5 bytes: a valid length as is
-  ASSERT_TRUE(q.line);
-  EXPECT_EQ(q.line->frame.len, 5);
-  const auto r = parse_input_line("can send 1 000102030405060708", 2);  // 9 -> 12, NOP padded
-  ASSERT_TRUE(r.line);
-  EXPECT_EQ(r.line->frame.len, 12);
-  EXPECT_EQ(r.line->frame.data[9], 0x50);
-  EXPECT_EQ(r.line->frame.data[11], 0x50);
-}
-
 TEST(FwCanFrameText, BlankCommentAndWaitLines) {
   EXPECT_EQ(parse_input_line("   ", 1).line->kind, InputLine::Kind::kNothing);
   EXPECT_EQ(parse_input_line("# a comment", 1).line->kind, InputLine::Kind::kNothing);
@@ -54,16 +36,14 @@ TEST(FwCanFrameText, BlankCommentAndWaitLines) {
 }
 
 TEST(FwCanFrameText, ErrorsNameTheLineAndTheField) {
-  auto e = parse_input_line("can send 80g1 0100", 7);
+  auto e = parse_input_line("000080g1##10100", 7);
   ASSERT_FALSE(e.line);
   EXPECT_EQ(e.error.line, 7u);
   EXPECT_EQ(e.error.field, "id");
-  e = parse_input_line("can send 8001 010", 8);
+  e = parse_input_line("00008001##1010", 8);
   ASSERT_FALSE(e.line);
   EXPECT_EQ(e.error.field, "data");
-  e = parse_input_line("can send 8001 0100 zz", 9);
-  EXPECT_EQ(e.error.field, "flags");
-  e = parse_input_line("can recv 8001 0100", 10);
+  e = parse_input_line("can send 8001 0100", 10);  // fdcanusb lines are the adapter's (fdcanusb.hpp)
   EXPECT_EQ(e.error.field, "command");
   e = parse_input_line("wait soon", 11);
   EXPECT_EQ(e.error.field, "seconds");
@@ -84,7 +64,6 @@ TEST(FwCanFrameText, FormatsRepliesInTheInputStyle) {
   f.data[0] = 0x21;
   f.data[1] = 0x00;
   f.data[2] = 0x0a;
-  EXPECT_EQ(format_frame_line(LineStyle::kFdcanusb, f, 0, "can0"), "rcv 100 21000a");
   const std::string candump = format_frame_line(LineStyle::kCandump, f, 1500000, "can0");
   // can-utils prints ten-digit seconds and upper-case hex.
   EXPECT_EQ(candump, "(0000000001.500000) can0 100##121000A");

@@ -1,10 +1,9 @@
-// The line formats focrt-fw-sim reads and writes, one frame per line:
+// The can-utils line formats focrt-fw-sim reads and writes, one frame per line:
 //   candump log   (1700000000.123456) can0 8001##1<hex>   (can-utils `candump -l`; timestamps used)
 //   cansend       8001##1<hex>  or  123#<hex>              (the frame part of a candump line)
-//   fdcanusb      can send 8001 <hex>                      (payload padded to a CAN-FD length with 0x50)
 // plus blank lines, comments ('#' first) and `wait SECONDS` (advance simulated time). Replies are written
-// in the style of the line that caused them: a candump line with the simulated timestamp, a cansend
-// line, or fdcanusb's `rcv <id> <hex>`. Parse errors name the line and the field. Host only.
+// in the style of the line that caused them: a candump line with the simulated timestamp or a cansend
+// line. Parse errors name the line and the field. The fdcanusb protocol is fdcanusb.hpp. Host only.
 #pragma once
 
 #include <cstddef>
@@ -17,7 +16,7 @@
 
 namespace focrt::fw::can::host {
 
-enum class LineStyle : std::uint8_t { kCandump, kCansend, kFdcanusb };
+enum class LineStyle : std::uint8_t { kCandump, kCansend };
 
 struct InputLine {
   enum class Kind : std::uint8_t { kNothing, kFrame, kWait } kind = Kind::kNothing;
