@@ -52,6 +52,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         require(op.data_offset + static_cast<std::size_t>(op.count) * value_size(op.type) <= size);
         for (std::uint32_t i = 0; i < op.count; ++i) (void)frame.value(op, i);
       }
+      if (op.kind == OpKind::kStreamClientToServer || op.kind == OpKind::kStreamServerToClient ||
+          op.kind == OpKind::kStreamServerToClientFlow) {
+        require(op.data_offset + static_cast<std::size_t>(op.count) <= size);
+        require(frame.stream_bytes(op).size() == op.count);
+      }
     }
   } else {
     require(frame.operations().empty());

@@ -63,7 +63,7 @@ TEST(ProtocolParser, RejectsStreamBytesRunningPastTheFrameEnd) {
 }
 
 TEST(ProtocolParser, RejectsUnknownSubframeTypes) {
-  for (const char* hex : {"32", "33", "3f", "43", "4f", "51", "60", "7f", "8001"}) {
+  for (const char* hex : {"32", "33", "3f", "45", "4f", "51", "60", "7f", "8001"}) {
     EXPECT_EQ(parse(from_hex(hex)).error, ParseError::kUnknownSubframe) << hex;
   }
   const ParseStatus st = parse(from_hex("01000a33"));

@@ -108,6 +108,33 @@ int main() {
     sh_write("  servo.pwm_rate_hz = ");
     sh_write(shown);
   }
+
+  // Flow-controlled read (0x44 poll -> 0x43 answer), bytes as moteus clients send them: the command goes in
+  // without the reply bit, then [0x44, channel 1, packet 0, max 48] must answer packet 1 with "40000\r\n",
+  // the same poll again must resend packet 1 unchanged, and acknowledging 1 gives packet 1 with no bytes.
+  protocol::FrameWriter again;
+  (void)protocol::add_diagnostic_write(again, protocol::kDiagnosticChannel,
+                                       protocol::text_bytes(text, sizeof(text) - 1));
+  r = node.poll(0x0001, again.data());
+  check(!r.send_reply, "console command without the reply bit");
+  const std::uint8_t flow_poll[] = {0x44, 0x01, 0x00, 0x30};
+  const std::uint8_t expected_flow[] = {0x43, 0x01, 0x01, 0x07, '4', '0', '0', '0', '0', '\r', '\n'};
+  r = node.poll(0x8001, bytes(flow_poll));
+  std::uint8_t first[64] = {};
+  const std::size_t first_size = r.reply.size();
+  for (std::size_t i = 0; i < first_size && i < sizeof(first); ++i) first[i] = r.reply[i];
+  check(r.send_reply && first_size >= sizeof(expected_flow) &&
+            std::memcmp(first, expected_flow, sizeof(expected_flow)) == 0,
+        "0x44 poll answered 43 01 01 07 \"40000\\r\\n\"");
+  r = node.poll(0x8001, bytes(flow_poll));
+  check(r.reply.size() == first_size && std::memcmp(r.reply.data(), first, first_size) == 0,
+        "unacknowledged packet resent unchanged");
+  const std::uint8_t flow_ack[] = {0x44, 0x01, 0x01, 0x30};
+  const std::uint8_t expected_empty[] = {0x43, 0x01, 0x01, 0x00};
+  r = node.poll(0x8001, bytes(flow_ack));
+  check(r.reply.size() == sizeof(expected_empty) &&
+            std::memcmp(r.reply.data(), expected_empty, sizeof(expected_empty)) == 0,
+        "acknowledged with nothing new: 43 01 01 00");
   sh_write(g_failures == 0 ? "fw_can_selftest PASS\n" : "fw_can_selftest FAIL\n");
   return g_failures;
 }

@@ -57,6 +57,15 @@ ask() {
   cat /tmp/reply >>/tmp/all_replies
   decode </tmp/reply
 }
+# ask_raw ID_HEX DATA_HEX REPLY_ID: like ask, but prints the reply's payload as lower-case hex.
+ask_raw() {
+  candump -L -n 1 -T 2000 "vcan0,$3:1FFFFFFF" >/tmp/reply &
+  cd_pid=$!
+  usleep 300000
+  cansend vcan0 "$1##1$2"
+  wait $cd_pid
+  awk '{ split($3, f, "##"); print tolower(substr(f[2], 2)) }' /tmp/reply
+}
 value() { # value DECODED REG
   echo "$1" | awk -v r="$2" '$2 == r { print $3 }'
 }
@@ -109,7 +118,26 @@ r=$(ask 00008001 "$QUERY" 00000100)
 check "id 1 unaffected: mode 0, |p| <= 0.005 rev" within "$(value "$r" 0)" 0 0
 check "id 1 unaffected: position" within "$(value "$r" 1)" -50 50
 
-# 4. Clear errors: an interface that does not exist, and a duplicate id.
+# 4. The console over the diagnostic tunnel, read back with the flow-controlled poll (as current moteus
+# clients' Stream does). 0x40 = client data: [0x40, channel 1, length 0x1d, "conf get servo.max_current_A\n"]
+# to id 1 without the reply bit (id 0x001, a standard frame), so the answer waits in the console. Then
+# 0x44 = poll: [0x44, channel 1, packet number of the last 0x43 received (0 before any), max length 48];
+# 0x43 = the answer: [0x43, channel 1, packet number, size, bytes].
+CONF_GET=40011d636f6e662067657420736572766f2e6d61785f63757272656e745f410a
+cansend vcan0 "001##1$CONF_GET"
+usleep 300000
+r1=$(ask_raw 00008001 44010030 00000100)
+r2=$(ask_raw 00008001 44010030 00000100)
+r3=$(ask_raw 00008001 44010130 00000100)
+echo "0x44 poll, ack 0: $r1"
+echo "0x44 poll, ack 0 again: $r2"
+echo "0x44 poll, ack 1: $r3"
+# x4114 preset: servo.max_current_A is its continuous current, 31 A: "31\r\n" = 33 31 0d 0a.
+check "flow poll: packet 1 carries the answer '31 CR LF'" [ "$r1" = 4301010433310d0a ]
+check "flow poll: the same ack again retransmits packet 1 unchanged" [ "$r2" = "$r1" ]
+check "flow poll: acknowledging 1 with nothing new gives packet 1 with 0 bytes" [ "$r3" = 43010100 ]
+
+# 5. Clear errors: an interface that does not exist, and a duplicate id.
 /bin/focrt-fw-sim --can nosuch0 --duration 1 2>/tmp/err_iface
 rc_iface=$?
 cat /tmp/err_iface

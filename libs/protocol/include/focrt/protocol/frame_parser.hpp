@@ -74,6 +74,8 @@ enum class OpKind : std::uint8_t {
   kStreamClientToServer,
   kStreamServerToClient,
   kStreamPoll,
+  kStreamServerToClientFlow,  // 0x43: server data with its packet number
+  kStreamPollFlow,            // 0x44: poll acknowledging a packet number
 };
 
 struct Operation {
@@ -83,6 +85,7 @@ struct Operation {
   std::uint32_t count = 0;            // registers; errors: the error code; stream: bytes; poll: max bytes
   std::uint8_t offset = 0;            // byte offset of the subframe type in the frame
   std::uint8_t data_offset = 0;       // byte offset of the first value / stream byte
+  std::uint8_t packet = 0;            // flow-controlled stream (0x43 / 0x44): the packet number
 };
 
 struct ParseStatus {
@@ -120,7 +123,10 @@ class ParsedFrameN {
   }
 
   [[nodiscard]] constexpr std::span<const std::uint8_t> stream_bytes(const Operation& op) const {
-    if (op.kind != OpKind::kStreamClientToServer && op.kind != OpKind::kStreamServerToClient) return {};
+    if (op.kind != OpKind::kStreamClientToServer && op.kind != OpKind::kStreamServerToClient &&
+        op.kind != OpKind::kStreamServerToClientFlow) {
+      return {};
+    }
     if (static_cast<std::size_t>(op.data_offset) + op.count > size_) return {};
     return std::span<const std::uint8_t>(bytes_).subspan(op.data_offset, op.count);
   }
@@ -189,16 +195,37 @@ class ParsedFrameN {
         if (!read_varuint(c, op.start, st)) return st;
         if (!read_varuint(c, op.count, st)) return st;
       } else if (type == subframe::kStreamClientToServer || type == subframe::kStreamServerToClient ||
-                 type == subframe::kStreamClientPoll) {
+                 type == subframe::kStreamClientPoll || type == subframe::kStreamServerToClientFlow ||
+                 type == subframe::kStreamClientPollFlow) {
         if (count_ > 0) return {ParseError::kStreamNotAlone, op_at};
         has_stream = true;
-        op.kind = type == subframe::kStreamClientToServer   ? OpKind::kStreamClientToServer
-                  : type == subframe::kStreamServerToClient ? OpKind::kStreamServerToClient
-                                                            : OpKind::kStreamPoll;
+        switch (type) {
+          case subframe::kStreamClientToServer:
+            op.kind = OpKind::kStreamClientToServer;
+            break;
+          case subframe::kStreamServerToClient:
+            op.kind = OpKind::kStreamServerToClient;
+            break;
+          case subframe::kStreamClientPoll:
+            op.kind = OpKind::kStreamPoll;
+            break;
+          case subframe::kStreamServerToClientFlow:
+            op.kind = OpKind::kStreamServerToClientFlow;
+            break;
+          default:
+            op.kind = OpKind::kStreamPollFlow;
+            break;
+        }
         if (!read_varuint(c, op.start, st)) return st;
+        const bool flow = op.kind == OpKind::kStreamServerToClientFlow || op.kind == OpKind::kStreamPollFlow;
+        if (flow) {
+          // The packet number is one raw byte (0-255), not a varuint.
+          if (c.pos >= size_) return {ParseError::kTruncatedSubframe, c.pos};
+          op.packet = bytes_[c.pos++];
+        }
         if (!read_varuint(c, op.count, st)) return st;
         op.data_offset = static_cast<std::uint8_t>(c.pos);
-        if (op.kind != OpKind::kStreamPoll) {
+        if (op.kind != OpKind::kStreamPoll && op.kind != OpKind::kStreamPollFlow) {
           if (op.count > size_ - c.pos) return {ParseError::kTruncatedSubframe, c.pos};
           c.pos += op.count;
         }

@@ -115,6 +115,42 @@ class FrameWriter {
     return true;
   }
 
+  // Flow-controlled stream data, server -> client: type 0x43, varuint channel, the packet number (one byte),
+  // varuint length, bytes. Returns false without writing when the whole of `bytes` does not fit.
+  [[nodiscard]] constexpr bool add_stream_flow_data(std::uint32_t channel, std::uint8_t packet,
+                                                    std::span<const std::uint8_t> bytes) {
+    if (bytes.size() > kCapacity) return false;
+    const auto n = static_cast<std::uint32_t>(bytes.size());
+    if (1 + varuint_size(channel) + 1 + varuint_size(n) + bytes.size() > remaining()) return false;
+    put_byte(subframe::kStreamServerToClientFlow);
+    put_varuint(channel);
+    put_byte(packet);
+    put_varuint(n);
+    for (const std::uint8_t b : bytes) put_byte(b);
+    return true;
+  }
+
+  // The most bytes one 0x43 subframe can still carry on `channel`.
+  [[nodiscard]] constexpr std::size_t stream_flow_room(std::uint32_t channel) const {
+    const std::size_t fixed = 1 + varuint_size(channel) + 1;
+    if (fixed + 1 > remaining()) return 0;
+    std::size_t n = remaining() - fixed - 1;
+    while (n > 0 && fixed + varuint_size(static_cast<std::uint32_t>(n)) + n > remaining()) --n;
+    return n;
+  }
+
+  // Flow-controlled poll, client -> server: type 0x44, varuint channel, the packet number of the last 0x43
+  // received (one byte: the acknowledgement), varuint maximum bytes.
+  [[nodiscard]] constexpr bool add_stream_flow_poll(std::uint32_t channel, std::uint8_t packet,
+                                                    std::uint32_t max_bytes) {
+    if (1 + varuint_size(channel) + 1 + varuint_size(max_bytes) > remaining()) return false;
+    put_byte(subframe::kStreamClientPollFlow);
+    put_varuint(channel);
+    put_byte(packet);
+    put_varuint(max_bytes);
+    return true;
+  }
+
   [[nodiscard]] constexpr bool add_nop() {
     if (remaining() < 1) return false;
     put_byte(subframe::kNop);

@@ -15,9 +15,23 @@
 //   void begin_frame();   // before the first operation of a valid frame (prepare the next command buffer)
 //   void end_frame();     // after the last one (commit / swap the command buffer)
 //   void stream_write(std::uint32_t channel, std::span<const std::uint8_t> bytes);   // 0x40 data
-//   std::size_t stream_read(std::uint32_t channel, std::span<std::uint8_t> out);     // for 0x41 replies
+//   std::size_t stream_read(std::uint32_t channel, std::span<std::uint8_t> out);     // for 0x41 / 0x43
 // moteus semantics that belong to the handler: a write of the mode register resets the pending command to
 // its defaults before the frame's other registers are applied (moteus requires mode to come first).
+//
+// Flow-controlled stream (0x44 poll -> 0x43 reply), for channels below kStreamFlowChannels: the server
+// holds the last packet it sent on the channel (number N and its bytes) until the client acknowledges it.
+// The client sends, in each 0x44, the number of the last 0x43 it received and adopts whatever number the
+// server answers with.
+//   - a poll acknowledging N releases packet N and answers with the next bytes from stream_read() (at
+//     most the poll's maximum and what fits the frame) as packet N+1 (mod 256); with no new bytes it
+//     answers N with 0 bytes (and holds that empty packet), so the client's acknowledgement stays N;
+//   - a poll with any other number retransmits packet N unchanged, so a lost reply loses no stream bytes
+//     and a new client's first poll (number 0) picks up where the server is.
+// Before the first packet the server holds packet 0 with no bytes. A poll without the reply bit changes
+// nothing. On channels at or above kStreamFlowChannels a 0x44 is answered with the poll's own number and
+// no bytes (those channels stay readable with 0x42). 0x42 reads new bytes as before and leaves the held
+// packet alone.
 #pragma once
 
 #include <array>
@@ -70,6 +84,9 @@ struct ServeResult {
   bool reply_overflow = false;  // something that should have been answered did not fit 64 bytes
 };
 
+// Channels 0 .. kStreamFlowChannels-1 keep flow-controlled stream state (moteus' console is channel 1).
+inline constexpr std::uint32_t kStreamFlowChannels = 4;
+
 template <typename Handler, typename T = float>
 requires RegisterHandler<Handler, T>
 class RegisterServer {
@@ -100,6 +117,7 @@ class RegisterServer {
           break;
         case OpKind::kStreamClientToServer:
         case OpKind::kStreamPoll:
+        case OpKind::kStreamPollFlow:
           handle_stream(op, want_reply, r);
           break;
         default:
@@ -186,6 +204,10 @@ class RegisterServer {
                   }) {
       if (op.kind == OpKind::kStreamClientToServer) handler_.stream_write(op.start, frame_.stream_bytes(op));
       if (!want_reply) return;
+      if (op.kind == OpKind::kStreamPollFlow) {
+        handle_flow_poll(op, r);
+        return;
+      }
       std::size_t room = reply_.stream_room(op.start);
       if (op.kind == OpKind::kStreamPoll && op.count < room) room = op.count;
       std::array<std::uint8_t, kMaxFrameBytes> out{};
@@ -197,6 +219,36 @@ class RegisterServer {
     } else {
       (void)op;
       (void)want_reply;
+      (void)r;
+    }
+  }
+
+  // 0x44: see the flow-controlled stream semantics at the top of this file.
+  void handle_flow_poll(const Operation& op, ServeResult& r) {
+    if constexpr (requires(std::span<std::uint8_t> out) {
+                    { handler_.stream_read(op.start, out) } -> std::convertible_to<std::size_t>;
+                  }) {
+      if (op.start >= kStreamFlowChannels) {
+        if (!reply_.add_stream_flow_data(op.start, op.packet, {})) r.reply_overflow = true;
+        return;
+      }
+      FlowPacket& held = flow_[op.start];
+      if (op.packet == held.number) {
+        std::size_t room = reply_.stream_flow_room(op.start);
+        if (op.count < room) room = op.count;
+        std::array<std::uint8_t, kMaxFrameBytes> out{};
+        std::size_t n = handler_.stream_read(op.start, std::span<std::uint8_t>(out.data(), room));
+        if (n > room) n = room;
+        if (n > 0) held.number = static_cast<std::uint8_t>(held.number + 1);
+        for (std::size_t i = 0; i < n; ++i) held.bytes[i] = out[i];
+        held.size = static_cast<std::uint8_t>(n);
+      }
+      if (!reply_.add_stream_flow_data(op.start, held.number,
+                                       std::span<const std::uint8_t>(held.bytes.data(), held.size))) {
+        r.reply_overflow = true;
+      }
+    } else {
+      (void)op;
       (void)r;
     }
   }
@@ -215,6 +267,13 @@ class RegisterServer {
 
   static constexpr std::size_t kPending = kMaxFrameBytes;
 
+  // The last 0x43 packet sent on one channel, held until the client acknowledges it.
+  struct FlowPacket {
+    std::uint8_t number = 0;
+    std::uint8_t size = 0;
+    std::array<std::uint8_t, kMaxFrameBytes> bytes{};
+  };
+
   Handler& handler_;
   std::uint8_t own_id_;
   ParsedFrame frame_{};
@@ -222,6 +281,7 @@ class RegisterServer {
   std::array<Value, kPending> pending_{};
   std::size_t pending_count_ = 0;
   std::uint32_t pending_start_ = 0;
+  std::array<FlowPacket, kStreamFlowChannels> flow_{};
 };
 
 }  // namespace focrt::protocol

@@ -36,6 +36,8 @@ inline constexpr std::uint8_t kReadError = 0x31;
 inline constexpr std::uint8_t kStreamClientToServer = 0x40;
 inline constexpr std::uint8_t kStreamServerToClient = 0x41;
 inline constexpr std::uint8_t kStreamClientPoll = 0x42;
+inline constexpr std::uint8_t kStreamServerToClientFlow = 0x43;  // 0x41 with a packet number
+inline constexpr std::uint8_t kStreamClientPollFlow = 0x44;      // 0x42 with an acknowledged packet number
 inline constexpr std::uint8_t kNop = 0x50;
 }  // namespace subframe
 

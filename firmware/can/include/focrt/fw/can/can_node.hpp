@@ -56,7 +56,8 @@ class CanNode {
   [[nodiscard]] DiagnosticConsole<ServoT, T, kFlashBytes>& console() { return console_; }
 
  private:
-  // The handler the protocol server sees: registers to the register map, tunnel channel 1 to the console.
+  // The handler the protocol server sees: registers to the register map, tunnel channel 1 to the console
+  // (0x40 data in; 0x42 polls and the flow-controlled 0x44 polls, whose held packet the server keeps, out).
   struct Dispatch {
     CanNode* node;
     void begin_frame() { node->registers_.begin_frame(); }
