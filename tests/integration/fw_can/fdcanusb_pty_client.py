@@ -451,6 +451,33 @@ class FdcanusbPty(unittest.TestCase):
             rc, _, err = sim.stop()
         self.assertEqual(rc, 0, err)
 
+    def test_a_terminal_on_stdin_is_served_in_real_time_until_ctrl_d(self):
+        master, slave = os.openpty()
+        attrs = termios.tcgetattr(slave)
+        attrs[3] &= ~termios.ECHO  # a canonical terminal (Ctrl-D is end of file) that does not echo
+        termios.tcsetattr(slave, termios.TCSANOW, attrs)
+        proc = subprocess.Popen([FW_SIM], stdin=slave, stdout=slave, stderr=subprocess.PIPE)
+        os.close(slave)
+        c = Client.__new__(Client)
+        c.fd, c.checksums, c.buffer = master, False, b""
+        try:
+            self.assertEqual(c.command("can send 8001 11zz BF")[0], "ERR invalid data")
+            self.assertEqual(c.command("wait 1")[0], "ERR unknown command")  # real time: no waits
+            f = c.transaction(1, write(INT8, MODE, [0]) + QUERY)
+            self.assertEqual(parse_registers(f.data)[MODE], 0)
+            self.assertAlmostEqual(parse_registers(f.data)[VOLTAGE], 24.0, delta=1.0)
+            os.write(master, b"\x04")  # Ctrl-D
+            rc = proc.wait(timeout=10)
+            err = proc.stderr.read().decode()
+        finally:
+            proc.stderr.close()
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+            os.close(master)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("3 lines, 2 answered ERR or refused, 1 frames", err)
+
     def test_duration_ends_the_session(self):
         sim = Sim("--duration", "0.5")
         rc = sim.proc.wait(timeout=10)
