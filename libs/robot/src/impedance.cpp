@@ -119,8 +119,7 @@ rt::Result<ImpedanceController> ImpedanceController::create(const config::Deploy
     Joint& j = c.joints_[i];
     j.motor_id = static_cast<std::uint8_t>(m.id);
     // MotorStates and JointCommands are both in joint units (the transport converts at the bus:
-    // libs/transport/units.hpp), so messages map one to one; the gear only enters the firmware gains below.
-    j.map = JointMap{};
+    // libs/transport/units.hpp), so values pass as they are; the gear only enters the firmware gains below.
     j.torque_limit_Nm = m.torque_limit_Nm;
     j.target = config::JointTarget{};
     j.target.joint = m.joint;
@@ -158,8 +157,8 @@ bool ImpedanceController::read_joints(const interfaces::MotorStates& states, Vec
       }
     }
     if (s == nullptr || !std::isfinite(s->position_rad) || !std::isfinite(s->velocity_rad_s)) return false;
-    (*pos)[i] = joints_[i].map.joint_position(s->position_rad);
-    (*vel)[i] = joints_[i].map.joint_velocity(s->velocity_rad_s);
+    (*pos)[i] = s->position_rad;
+    (*vel)[i] = s->velocity_rad_s;
   }
   if (count_ >= 2) {
     *q = Vec2((*pos)[0], (*pos)[1]);

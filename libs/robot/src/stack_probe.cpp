@@ -5,7 +5,6 @@
 
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/robot/impedance.hpp"
-#include "focrt/robot/joint_map.hpp"
 #include "focrt/robot/leg.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/process_table.hpp"
@@ -36,7 +35,6 @@ struct StackProbe::Impl {
   std::uint64_t prev_poll_states = 0;
   std::int64_t prev_poll_ns = 0;
   double recent_rate = 0.0;
-  std::vector<JointMap> maps;
   LegModel leg;
   bool cartesian = false;
 };
@@ -48,8 +46,6 @@ rt::Result<StackProbe> StackProbe::create(const config::Deployment& d) {
     if (p.name == "iox-roudi" || p.name == "focrt-telemetry") continue;
     impl->loop_stats.emplace_back(d.robot, p.name, 1);
   }
-  for (const auto& m : d.motors)
-    impl->maps.push_back(JointMap{static_cast<double>(m.direction), m.gear_ratio});
   impl->cartesian = d.controller.type == config::ControllerType::kCartesian && d.motors.size() == 2;
   impl->leg = controller_leg_model(d);
   impl->ring_seq.fill(~0ull);
@@ -99,7 +95,7 @@ void StackProbe::poll() {
           ok = false;
           break;
         }
-        q(static_cast<Eigen::Index>(i)) = p.maps[i].joint_position(s->position_rad);
+        q(static_cast<Eigen::Index>(i)) = s->position_rad;  // MotorStates are in joint units
       }
       if (ok) {
         const FootReference ref = foot_reference(p.d.controller.cartesian.trajectory,
@@ -162,7 +158,7 @@ std::vector<double> StackProbe::joint_positions() const {
     double v = std::nan("");
     for (std::size_t j = 0; j < p.sum.last_states.motor_count && j < interfaces::kMaxMotors; ++j) {
       if (p.sum.last_states.motors[j].id == p.d.motors[i].id) {
-        v = p.maps[i].joint_position(p.sum.last_states.motors[j].position_rad);
+        v = p.sum.last_states.motors[j].position_rad;
       }
     }
     q.push_back(v);

@@ -138,8 +138,8 @@ rt::Result<Supervisor> Supervisor::create(const config::Deployment& d, double ra
     MotorLimits& l = mo.limits;
     l.id = static_cast<std::uint8_t>(m.id);
     // MotorStates and MotorCommands are in joint units (the transport converts at the bus:
-    // libs/transport/units.hpp): messages map one to one; the gear enters only the current → torque limit.
-    l.map = JointMap{};
+    // libs/transport/units.hpp), so every value is used as it comes; the gear enters only the
+    // current → torque limit.
     l.gear_ratio = m.gear_ratio;
     l.position_min_rad = m.position_min_rad;
     l.position_max_rad = m.position_max_rad;
@@ -215,7 +215,7 @@ void Supervisor::safe_action(interfaces::MotorCommands& out) noexcept {
     c.kp_scale = 0.0;
     c.kd_scale = damping_kd_scale_;
     c.feedforward_torque_Nm = 0.0;
-    c.max_torque_Nm = std::abs(m.limits.map.motor_torque(m.limits.torque_limit_Nm));
+    c.max_torque_Nm = m.limits.torque_limit_Nm;
   }
 }
 
@@ -270,8 +270,8 @@ void Supervisor::check_motors(const interfaces::MotorStates& states, std::int64_
       continue;
     }
     if (fresh) {
-      const double pos = m.limits.map.joint_position(s->position_rad);
-      const double vel = m.limits.map.joint_velocity(s->velocity_rad_s);
+      const double pos = s->position_rad;
+      const double vel = s->velocity_rad_s;
       if (!finite(pos) || !finite(vel) || std::abs(vel) > m.limits.velocity_limit_rad_s) {
         m.flags |= interfaces::kFlagVelocityLimit;
         fault(FaultReason::kLimitViolation, m.limits.id, 0, now);
@@ -377,8 +377,8 @@ void Supervisor::vet(const interfaces::JointCommands& cmds, interfaces::MotorCom
     }
     c.mode = MotorMode::kPosition;
     c.watchdog_timeout_s = command_timeout_s_;
-    c.max_torque_Nm = std::abs(l.map.motor_torque(tau_lim));
-    c.feedforward_torque_Nm = l.map.motor_torque(tau);
+    c.max_torque_Nm = tau_lim;
+    c.feedforward_torque_Nm = tau;
     if (torque_mode) {
       c.position_rad = m.position_rad;
       c.velocity_rad_s = 0.0;
@@ -393,8 +393,8 @@ void Supervisor::vet(const interfaces::JointCommands& cmds, interfaces::MotorCom
       if (v != jc->velocity_rad_s) m.flags |= interfaces::kFlagVelocityLimit;
       limited = limited || p != jc->position_rad || v != jc->velocity_rad_s || kp != jc->kp_scale ||
                 kd != jc->kd_scale;
-      c.position_rad = l.map.motor_position(p);
-      c.velocity_rad_s = l.map.motor_velocity(v);
+      c.position_rad = p;
+      c.velocity_rad_s = v;
       c.kp_scale = kp;
       c.kd_scale = kd;
     }

@@ -288,9 +288,9 @@ const sensor_msgs_msg_dds__JointState_& JointStateConverter::convert(
     for (std::uint32_t i = 0; i < count; ++i) {
       const auto& m = in.motors[i];
       if (m.id != map.motor_id) continue;
-      position_[j] = map.direction * m.position_rad / map.gear_ratio;
-      velocity_[j] = map.direction * m.velocity_rad_s / map.gear_ratio;
-      effort_[j] = map.direction * m.torque_Nm * map.gear_ratio;
+      position_[j] = m.position_rad;
+      velocity_[j] = m.velocity_rad_s;
+      effort_[j] = m.torque_Nm;
       break;
     }
   }

@@ -27,8 +27,7 @@ std::vector<JointMapping> joints_from(const config::Deployment& d) {
   std::vector<JointMapping> joints;
   joints.reserve(d.motors.size());
   for (const auto& m : d.motors) {
-    joints.push_back(
-        {m.joint, static_cast<std::uint8_t>(m.id), static_cast<double>(m.direction), m.gear_ratio});
+    joints.push_back({m.joint, static_cast<std::uint8_t>(m.id)});
   }
   return joints;
 }

@@ -155,7 +155,7 @@ RunResult run(const char* self, double rate_hz, std::uint64_t count, const std::
   c.motor_states_hz = rate_hz;
   c.joint_states_hz = rate_hz;
   for (int i = 0; i < kMotors; ++i) {
-    c.joints.push_back({"joint_" + std::to_string(i + 1), static_cast<std::uint8_t>(i + 1), 1.0, 1.0});
+    c.joints.push_back({"joint_" + std::to_string(i + 1), static_cast<std::uint8_t>(i + 1)});
   }
   std::string error;
   auto bridge = ft::Bridge::create(c, &error);

@@ -63,7 +63,7 @@ TEST(TelemetryRecordPlot, RecorderCapturesEveryPublishedSampleAndPlotWritesThree
   c.motor_commands_hz = 1000.0;
   c.supervisor_status_hz = 10.0;
   for (int i = 0; i < kMotors; ++i) {
-    c.joints.push_back({"joint" + std::to_string(i + 1), static_cast<std::uint8_t>(i + 1), 1.0, 1.0});
+    c.joints.push_back({"joint" + std::to_string(i + 1), static_cast<std::uint8_t>(i + 1)});
   }
   std::string error;
   auto bridge = ft::Bridge::create(c, &error);

@@ -1,7 +1,7 @@
 // Conversions from the shared-memory messages to DDS samples: every value passes through unchanged (focrt
-// topics), the ROS 2 JointState applies the deployment's direction and gear ratio as the deployment schema
-// defines them (gear_ratio = controller output revolutions per joint revolution), stamps use the wall
-// clock, and convert() allocates nothing once the converter exists.
+// topics and the ROS 2 JointState alike: MotorStates are in joint units, interfaces/messages.hpp, so the
+// deployment's direction and gear ratio were applied once, by the transport, and must not be again), stamps
+// use the wall clock, and convert() allocates nothing once the converter exists.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,7 +42,7 @@ fi::MotorStates three_motors() {
 }
 
 std::vector<ft::JointMapping> leg_joints() {
-  return {{"hip", 1, 1.0, 1.0}, {"knee", 2, -1.0, 2.0}, {"ankle", 3, 1.0, 9.0}};
+  return {{"hip", 1}, {"knee", 2}, {"ankle", 3}};
 }
 
 }  // namespace
@@ -79,7 +79,7 @@ TEST(MotorStatesConverter, CopiesEveryFieldAndAddsJointNamesAndDdsPublishTime) {
 }
 
 TEST(MotorStatesConverter, MotorWithoutDeploymentJointGetsEmptyName) {
-  ft::MotorStatesConverter conv({{"hip", 1, 1.0, 1.0}});
+  ft::MotorStatesConverter conv({{"hip", 1}});
   const auto& out = conv.convert(three_motors(), 0);
   EXPECT_STREQ(out.motors._buffer[1].joint_name, "");
 }
@@ -91,7 +91,7 @@ TEST(MotorStatesConverter, MotorCountAboveCapacityIsClampedNotOverrun) {
   EXPECT_EQ(conv.convert(in, 0).motors._length, fi::kMaxMotors);
 }
 
-TEST(JointStateConverter, AppliesDirectionAndGearRatioPerJoint) {
+TEST(JointStateConverter, CarriesTheJointUnitsOfMotorStatesUnscaled) {
   ft::JointStateConverter conv(leg_joints(), "base");
   const fi::MotorStates in = three_motors();
   const auto& js = conv.convert(in, 0);
@@ -103,21 +103,17 @@ TEST(JointStateConverter, AppliesDirectionAndGearRatioPerJoint) {
   EXPECT_STREQ(js.name._buffer[1], "knee");
   EXPECT_STREQ(js.name._buffer[2], "ankle");
   EXPECT_STREQ(js.header.frame_id, "base");
-  // knee: direction -1, 2 output turns per joint turn: joint angle is half the output angle, torque doubles.
-  EXPECT_DOUBLE_EQ(js.position._buffer[1], -1.5 / 2.0);
-  EXPECT_DOUBLE_EQ(js.velocity._buffer[1], 2.5 / 2.0);
-  EXPECT_DOUBLE_EQ(js.effort._buffer[1], -0.25 * 2.0);
-  // ankle: 9:1.
-  EXPECT_DOUBLE_EQ(js.position._buffer[2], 2.5 / 9.0);
-  EXPECT_DOUBLE_EQ(js.effort._buffer[2], 0.375 * 9.0);
-  // hip: identity.
-  EXPECT_DOUBLE_EQ(js.position._buffer[0], 0.5);
-  EXPECT_DOUBLE_EQ(js.velocity._buffer[0], -1.25);
-  EXPECT_DOUBLE_EQ(js.effort._buffer[0], 0.125);
+  // MotorStates are radians, rad/s and N·m at the joint already: JointState (REP 103 units) is the same
+  // numbers, whatever direction and gear the deployment gives the motors.
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(js.position._buffer[i], in.motors[i].position_rad) << i;
+    EXPECT_EQ(js.velocity._buffer[i], in.motors[i].velocity_rad_s) << i;
+    EXPECT_EQ(js.effort._buffer[i], in.motors[i].torque_Nm) << i;
+  }
 }
 
 TEST(JointStateConverter, JointsFollowDeploymentOrderNotSampleOrder) {
-  ft::JointStateConverter conv({{"third", 3, 1.0, 1.0}, {"first", 1, 1.0, 1.0}});
+  ft::JointStateConverter conv({{"third", 3}, {"first", 1}});
   const auto& js = conv.convert(three_motors(), 0);
   EXPECT_STREQ(js.name._buffer[0], "third");
   EXPECT_DOUBLE_EQ(js.position._buffer[0], 2.5);
@@ -125,7 +121,7 @@ TEST(JointStateConverter, JointsFollowDeploymentOrderNotSampleOrder) {
 }
 
 TEST(JointStateConverter, MappedMotorMissingFromSampleReportsNaN) {
-  ft::JointStateConverter conv({{"hip", 1, 1.0, 1.0}, {"ghost", 99, 1.0, 1.0}});
+  ft::JointStateConverter conv({{"hip", 1}, {"ghost", 99}});
   const auto& js = conv.convert(three_motors(), 0);
   EXPECT_TRUE(std::isnan(js.position._buffer[1]));
   EXPECT_TRUE(std::isnan(js.velocity._buffer[1]));

@@ -1,4 +1,5 @@
-// From a deployment to the telemetry configuration: joints from motors (name, id, direction, gear ratio),
+// From a deployment to the telemetry configuration: joints from motors (name and id: the values are in
+// joint units already, so telemetry needs no direction or gear ratio),
 // rates, the Cyclone file (used when present, loopback fallback with a warning when not), and the rule
 // that focrt-telemetry never runs at or above an RT process's priority.
 #include <gtest/gtest.h>
@@ -28,15 +29,13 @@ focrt::config::Deployment load(const std::string& yaml) {
 
 }  // namespace
 
-TEST(TelemetryDeployment, JointsComeFromEveryMotorWithDirectionAndGearRatio) {
+TEST(TelemetryDeployment, JointsComeFromEveryMotorWithItsName) {
   const auto d = load(shipped("sim_quadruped.yaml"));
   const auto joints = ft::joints_from(d);
   ASSERT_EQ(joints.size(), d.motors.size());
   for (std::size_t i = 0; i < joints.size(); ++i) {
     EXPECT_EQ(joints[i].joint_name, d.motors[i].joint);
     EXPECT_EQ(joints[i].motor_id, d.motors[i].id);
-    EXPECT_EQ(joints[i].direction, static_cast<double>(d.motors[i].direction));
-    EXPECT_EQ(joints[i].gear_ratio, d.motors[i].gear_ratio);
   }
 }
 

@@ -19,7 +19,7 @@ namespace fi = focrt::interfaces;
 namespace {
 
 std::vector<ft::JointMapping> leg() {
-  return {{"hip", 1, 1.0, 1.0}, {"knee", 2, -1.0, 6.0}};
+  return {{"hip", 1}, {"knee", 2}};
 }
 
 struct Sample {
@@ -127,7 +127,7 @@ TEST(SetpointTranslator, UnterminatedJointNameIsRejectedAsUnknown) {
   std::vector<ft::JointMapping> joints = leg();
   focrt_msg_JointSetpoint j{};
   std::memset(j.joint_name, 'h', sizeof j.joint_name);  // no NUL anywhere
-  joints.push_back({std::string(sizeof j.joint_name, 'h'), 3, 1.0, 1.0});
+  joints.push_back({std::string(sizeof j.joint_name, 'h'), 3});
   ft::SetpointTranslator t(joints);
   focrt_msg_Setpoints msg{};
   msg.joints._length = msg.joints._maximum = 1;

@@ -35,7 +35,6 @@
 
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
-#include "focrt/robot/joint_map.hpp"
 #include "focrt/robot/leg.hpp"
 #include "focrt/rt/status.hpp"
 
@@ -98,7 +97,6 @@ class ImpedanceController {
  private:
   struct Joint {
     std::uint8_t motor_id = 0;
-    JointMap map;
     double torque_limit_Nm = 0.0;
     config::JointTarget target;
     double kp_fw_joint_Nm_rad = 0.0;   // firmware position kp seen at the joint

@@ -7,7 +7,8 @@
 //                        the vetted command becomes visible to the transport, minus the moment the states
 //                        were;
 //   cycle rate         = MotorStates samples per second;
-//   foot tracking      = |foot(q) − xref(sample_time)| for a Cartesian leg, after the start-up move and
+//   foot tracking      = |foot(q) − xref(sample_time)| for a Cartesian leg (q: MotorStates, joint units),
+//   after the start-up move and
 //                        kTrackingSettleS of settling (impedance.hpp: the reference is a function of time).
 // Needs no iceoryx runtime. poll() is cheap but not RT (it is called from the launcher's 20 Hz loop); the
 // rings hold 256 samples, so poll at least every 200 ms at 1 kHz.
@@ -52,7 +53,7 @@ class StackProbe {
 
   void poll();
   const ProbeSummary& summary() const;
-  // Joint positions of the newest states (joint space), deployment order.
+  // Joint positions of the newest states, deployment order (MotorStates are in joint units already).
   std::vector<double> joint_positions() const;
   // Cycle rate over the last poll interval.
   double recent_rate_hz() const;

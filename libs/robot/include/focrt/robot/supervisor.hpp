@@ -34,7 +34,6 @@
 #include "focrt/config/deployment.hpp"
 #include "focrt/foc/thermal.hpp"
 #include "focrt/interfaces/messages.hpp"
-#include "focrt/robot/joint_map.hpp"
 #include "focrt/rt/status.hpp"
 
 namespace focrt::robot {
@@ -98,8 +97,7 @@ class Supervisor {
  public:
   struct MotorLimits {
     std::uint8_t id = 0;
-    JointMap map;  // message ↔ joint (identity: messages are in joint units)
-    double gear_ratio = 1.0;
+    double gear_ratio = 1.0;        // motor turns per joint turn: the q-current limit seen at the joint
     double position_min_rad = 0.0;  // joint
     double position_max_rad = 0.0;
     double velocity_limit_rad_s = 0.0;

@@ -15,7 +15,9 @@ namespace focrt::sim {
 struct SimJointTruth {
   std::uint8_t id = 0;
   std::uint8_t reserved[7] = {};
-  double position_rad = 0.0;  // joint angle (deployment direction and gear applied)
+  // The mechanical joint: for the leg, the leg integrator's own angle and speed (whatever direction and
+  // gear the deployment declares); for the other loads, the rotor's through rotor = direction · gear · joint.
+  double position_rad = 0.0;
   double velocity_rad_s = 0.0;
 };
 

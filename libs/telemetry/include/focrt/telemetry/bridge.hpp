@@ -44,7 +44,7 @@ class RateLimiter {
 struct BridgeConfig {
   std::string robot = "robot";
   DdsConfig dds;
-  std::vector<JointMapping> joints;  // deployment motors: joint names, direction, gear ratio
+  std::vector<JointMapping> joints;  // deployment motors: joint names and motor ids
   std::string frame_id;              // JointState header.frame_id
   std::int32_t state_depth = kDefaultStateDepth;
   // DDS publish rate per topic in Hz: 0 = not published; at or above the shared-memory rate = every sample.

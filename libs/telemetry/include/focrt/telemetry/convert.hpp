@@ -2,8 +2,8 @@
 // owns one DDS sample whose sequence buffers (and, for JointState, name strings) are allocated once at
 // construction; convert() only overwrites numbers and lengths, so the bridge's per-sample path allocates
 // nothing on the focrt side (Cyclone's serializer has its own buffers). Converters are not thread-safe
-// and the reference convert() returns is valid until the next call. They never validate physics: values
-// pass through unchanged apart from the documented joint mapping.
+// and the reference convert() returns is valid until the next call. They never validate physics and never
+// scale: every message is in joint units already, so values pass through unchanged.
 #pragma once
 
 #include <array>
@@ -17,17 +17,14 @@
 
 namespace focrt::telemetry {
 
-// How a motor maps to a ROS joint: joint = direction · motor / gear_ratio for position and velocity,
-// effort = direction · gear_ratio · torque, with gear_ratio = motor (controller output) turns per joint
-// turn. direction is +1 or −1.
+// A deployment motor's joint name. Only the name: MotorStates already carry joint units (the deployment's
+// direction and gear ratio are applied by focrt-can-transport alone), so no converter scales a value.
 struct JointMapping {
   std::string joint_name;
   std::uint8_t motor_id = 0;
-  double direction = 1.0;
-  double gear_ratio = 1.0;
 };
 
-// Motor id → joint name (for the focrt topics, which stay in motor space).
+// Motor id → joint name (the focrt topics name each motor's joint beside its id).
 [[nodiscard]] const char* joint_name_for(const std::vector<JointMapping>& joints,
                                          std::uint8_t motor_id) noexcept;
 
@@ -112,7 +109,9 @@ class LoopStatsConverter {
 };
 
 // ROS 2 sensor_msgs/msg/JointState from MotorStates: one entry per mapped joint, in the order of `joints`
-// (names are fixed, so the name sequence is built once). A mapped motor missing from a sample reports
+// (names are fixed, so the name sequence is built once); position, velocity and effort are the
+// MotorState's position_rad, velocity_rad_s and torque_Nm as they are (joint units, REP 103: rad, rad/s,
+// N·m). A mapped motor missing from a sample reports
 // NaN position/velocity/effort (ROS 2's convention for "unknown"). header.stamp is the sample time on the
 // wall clock: sample_time_ns (CLOCK_MONOTONIC) + realtime_minus_monotonic_ns, because ROS 2 stamps use
 // system time.
