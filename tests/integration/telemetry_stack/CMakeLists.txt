@@ -16,3 +16,19 @@ if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-
   add_dependencies(test_telemetry_stack dds_motor_states_reader focrt focrt-supervisor focrt-impedance
                    focrt-motor-sim focrt-can-transport focrt-telemetry)
 endif()
+
+# Joint units converted once: one `focrt launch --demo` of sim_leg.yaml with the knee reversed and geared,
+# every consumer (DDS rt/joint_states, focrt echo / record / status, the status line, the demo's verdict)
+# against the simulator's truth.
+if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-sim)
+  focrt_add_gtest(NAME test_joint_units_stack LABEL integration RUN_SERIAL TIMEOUT 90
+    SOURCES test_joint_units_stack.cpp
+    LIBS focrt::robot focrt::ipc focrt::telemetry focrt::motor)
+  target_include_directories(test_joint_units_stack SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/libs/sim/include)
+  target_compile_definitions(test_joint_units_stack PRIVATE
+    FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    FOCRT_CLI="$<TARGET_FILE:focrt>"
+    FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
+  add_dependencies(test_joint_units_stack focrt focrt-supervisor focrt-impedance focrt-motor-sim
+                   focrt-can-transport focrt-telemetry)
+endif()
