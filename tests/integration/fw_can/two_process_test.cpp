@@ -130,3 +130,67 @@ TEST_F(TwoProcess, WatchdogExpiresWhenTheClientStopsCommanding) {
   ASSERT_TRUE(s && s->mode);
   EXPECT_EQ(*s->mode, 11) << "115 ms after the last command";
 }
+
+// One focrt-fw-sim process serving ids 1, 2 and 3 on one SimBus: each answers from its own id, a
+// command to one moves only that one, and nobody answers id 4.
+TEST(TwoProcessSeveralIds, EachIdIsItsOwnController) {
+  const std::string name = "fwcan-ids-" + std::to_string(::getpid());
+  auto b = focrt::can::SimBus::create(name);
+  ASSERT_TRUE(b.bus) << b.error;
+  auto& bus = *b.bus;
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    execl(FOCRT_FW_SIM, FOCRT_FW_SIM, "--bus", name.c_str(), "--id", "1", "--id", "2", "--id", "3", "--pace",
+          "lockstep:0.001", "--duration", "120", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Sends `w` (plus a query) to `id` and returns the decoded reply from that id, if any comes.
+  auto ask = [&](int id, protocol::FrameWriter w,
+                 std::chrono::milliseconds timeout) -> std::optional<protocol::ServoState<double>> {
+    EXPECT_TRUE(protocol::add_query(w, protocol::QueryFormat{}));
+    const auto bytes = w.finish();
+    focrt::can::Frame f;
+    f.id = 0x8000u | static_cast<std::uint32_t>(id);
+    f.extended = true;
+    f.fd = true;
+    f.len = static_cast<std::uint8_t>(bytes.size());
+    for (std::size_t i = 0; i < bytes.size(); ++i) f.data[i] = bytes[i];
+    EXPECT_EQ(bus.send(f), focrt::can::Status::kOk);
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    focrt::can::Received rx;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (bus.receive(rx, std::chrono::milliseconds(50)) != focrt::can::Status::kOk || rx.is_error) continue;
+      if (rx.frame.id != (static_cast<std::uint32_t>(id) << 8)) continue;
+      protocol::ServoState<double> s;
+      if (protocol::parse_servo_reply(rx.frame.payload(), s).ok()) return s;
+    }
+    return std::nullopt;
+  };
+  bool up = false;
+  for (int i = 0; i < 40 && !up; ++i) up = ask(1, {}, std::chrono::milliseconds(500)).has_value();
+  ASSERT_TRUE(up) << "focrt-fw-sim did not answer on the bus";
+  for (int id : {1, 2, 3}) {
+    protocol::FrameWriter stop;
+    ASSERT_TRUE(protocol::add_stop(stop));
+    const auto s = ask(id, stop, std::chrono::seconds(5));
+    ASSERT_TRUE(s) << "id " << id;
+    EXPECT_NEAR(s->voltage_V, 24.0, 0.5) << "id " << id;
+  }
+  std::optional<protocol::ServoState<double>> s2;
+  for (int i = 0; i < 600; ++i) s2 = ask(2, position(0.2), std::chrono::seconds(5));
+  ASSERT_TRUE(s2 && s2->mode);
+  EXPECT_EQ(*s2->mode, 10);
+  EXPECT_NEAR(s2->position_rev, 0.2, 0.005);
+  for (int id : {1, 3}) {
+    const auto s = ask(id, {}, std::chrono::seconds(5));
+    ASSERT_TRUE(s && s->mode) << "id " << id;
+    EXPECT_EQ(*s->mode, 0) << "id " << id;
+    EXPECT_NEAR(s->position_rev, 0.0, 0.005) << "id " << id;
+  }
+  EXPECT_FALSE(ask(4, {}, std::chrono::milliseconds(500)).has_value()) << "id 4 is not served";
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "focrt-fw-sim exit status " << status;
+}
