@@ -2,6 +2,7 @@
 // and the prescribed rotor motion of the leg seen by the firmware's own encoder.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -107,6 +108,38 @@ TEST(SimRig, UnpoweredLegFallsAndTheFirmwareEncoderSeesTheLegThroughTheGear) {
   const double q = r.joint_position_rad(0);
   const double fw_rev = static_cast<double>(r.controller(0).status().position_rev);
   EXPECT_NEAR(std::remainder(fw_rev - (-kGearHip * q / (2.0 * std::numbers::pi)), 1.0), 0.0, 2e-3);
+}
+
+// The deployment's direction and gear only say how the rotor is mounted: the same joint torques move the
+// leg the same physical way. Two rigs whose hip is mounted either way round through the same 6:1 gear get
+// the rotor currents that give the same joint torque (τ_joint = direction · gear · Kt · iq, so opposite
+// currents), and their legs must follow one path; each firmware measures its own rotor, mirrored.
+TEST(SimRig, LegMovesTheSameWayWhicheverWayTheRotorIsMounted) {
+  constexpr double kGear = 6.0, kTauHip = 0.4;  // N·m at the hip: more than gravity holds there
+  fs::LegState s;
+  s.q_rad = {0.3, 0.6};
+  std::array<std::array<double, 2>, 2> q_end{};
+  for (const int dir : {1, -1}) {
+    SCOPED_TRACE(dir);
+    auto rig = fs::SimRig::create(leg_config(dir, kGear));
+    ASSERT_TRUE(rig.ok()) << rig.error();
+    auto& r = *rig.value();
+    r.set_leg_state(s);
+    r.controller(0).sil().command(current(static_cast<float>(kTauHip / (dir * kGear * kt()))));
+    r.controller(1).sil().command(current(0.0f));
+    r.run_periods(40);  // 1 ms: the firmware's first readings
+    const double q0 = r.joint_position_rad(0);
+    const double fw0 = static_cast<double>(r.controller(0).status().position_rev);
+    r.run_periods(4000);  // 0.1 s
+    const std::size_t k = dir > 0 ? 0 : 1;
+    q_end[k] = {r.joint_position_rad(0), r.joint_position_rad(1)};
+    // What this firmware measured: its own rotor, direction · gear turns per joint turn.
+    const double fw1 = static_cast<double>(r.controller(0).status().position_rev);
+    EXPECT_NEAR(fw1 - fw0, dir * kGear * (q_end[k][0] - q0) / (2.0 * std::numbers::pi), 2e-3);
+  }
+  EXPECT_GT(q_end[0][0] - 0.3, 0.05);  // the positive joint torque swung the hip forward
+  EXPECT_NEAR(q_end[1][0], q_end[0][0], 1e-3);
+  EXPECT_NEAR(q_end[1][1], q_end[0][1], 1e-3);
 }
 
 TEST(SimRig, FramesReachOnlyTheControllersTheyAreAddressedTo) {

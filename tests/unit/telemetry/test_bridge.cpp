@@ -17,7 +17,7 @@ ft::BridgeConfig config(const char* tag) {
   ft::BridgeConfig c;
   c.robot = std::string("bridge_") + tag + "_" + std::to_string(getpid());
   c.dds.domain_id = 43;
-  c.joints = {{"hip", 1, 1.0, 1.0}};
+  c.joints = {{"hip", 1}};
   return c;
 }
 
