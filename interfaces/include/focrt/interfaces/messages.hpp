@@ -9,7 +9,10 @@
 // torques in every message (MotorStates, JointCommands, MotorCommands) are in joint space: radians and
 // N·m at the joint, with the deployment's direction and gear ratio already applied. focrt-can-transport is
 // the only place that converts to and from the controllers' own units (revolutions at the motor's output
-// shaft, moteus sign convention): libs/transport/include/focrt/transport/units.hpp.
+// shaft, moteus sign convention): libs/transport/include/focrt/transport/units.hpp. Every reader uses these
+// values as they are (the supervisor, the controller, focrt-telemetry's DDS topics including rt/joint_states,
+// focrt status and the launcher's probe): none applies a direction or gear ratio again. Currents, voltages,
+// temperatures and the kp/kd scales are the controller's own quantities and are never converted.
 #pragma once
 
 #include <array>
