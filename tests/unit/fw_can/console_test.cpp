@@ -31,6 +31,31 @@ TEST(FwCanConsole, ConfSetRefusesUnknownKeysOutOfRangeAndBadValues) {
   EXPECT_EQ(console(c, "hello"), "ERR unknown command\r\n");
 }
 
+// moteus_tool opens every session with "tel stop" and then drains the stream: the answer must be a plain OK
+// (focrt streams no console telemetry), while the telemetry commands focrt lacks stay unknown.
+TEST(FwCanConsole, TelStopIsAcknowledgedAndOtherTelCommandsAreUnknown) {
+  Controller c(x4114_config());
+  EXPECT_EQ(console(c, "tel stop"), "OK\r\n");
+  EXPECT_EQ(console(c, "tel get servo_stats"), "ERR unknown command\r\n");
+  EXPECT_EQ(console(c, "tel stop now"), "ERR unknown command\r\n");
+  EXPECT_EQ(console(c, "conf get servo.pwm_rate_hz"), "40000\r\n");
+}
+
+// moteus_tool --stop sends "d stop": a servo holding position must end up stopped (gates off).
+TEST(FwCanConsole, DStopStopsAServoThatIsRunning) {
+  Controller c(x4114_config());
+  focrt::fw::ServoCommand<float> hold;
+  hold.mode = focrt::fw::Mode::kPosition;
+  hold.position_rev = 0.0f;
+  c.sil().servo().command(hold);
+  c.advance(0.01);
+  ASSERT_EQ(c.status().mode, focrt::fw::Mode::kPosition);
+  EXPECT_EQ(console(c, "d stop"), "OK\r\n");
+  c.advance(0.01);
+  EXPECT_EQ(c.status().mode, focrt::fw::Mode::kStopped);
+  EXPECT_EQ(console(c, "d stop now"), "ERR unknown command\r\n");
+}
+
 TEST(FwCanConsole, ConfSetRefusesAnInconsistentConfiguration) {
   Controller c(x4114_config());
   const float peak = c.sil().servo().config().peak_current_A;

@@ -233,18 +233,27 @@ TEST(ProtocolStreamFlow, APollWithoutTheReplyBitChangesNothing) {
   EXPECT_EQ(poll(s, 0).data, "abc");
 }
 
-TEST(ProtocolStreamFlow, PlainPollsReadNewBytesAndLeaveTheHeldPacketAlone) {
+// moteus clients drain the stream with 0x42 polls before a session (flush_read after "tel stop"): a
+// packet the previous client received but never acknowledged must not reach the next client's first 0x44.
+TEST(ProtocolStreamFlow, PlainPollsReadNewBytesAndDropTheHeldPacket) {
   ConsoleHandler h;
   h.outgoing = "held|plain";
   Server s(h, 1);
-  ASSERT_EQ(poll(s, 0, 5).data, "held|");
+  ASSERT_EQ(poll(s, 0, 5).data, "held|");  // packet 1, never acknowledged by this client
   // 0x42: [0x42, channel, max length] reads the next bytes directly.
   const std::vector<std::uint8_t> plain = {0x42, 0x01, 0x30};
   const ServeResult r = s.serve(kToId1WithReply, plain);
   EXPECT_EQ(to_hex(r.reply).substr(0, 6), "410105");
-  const FlowReply again = poll(s, 0, 5);  // not acknowledged: the held packet once more
-  EXPECT_EQ(again.packet, 1);
-  EXPECT_EQ(again.data, "held|");
+  EXPECT_NE(to_hex(r.reply).find(to_hex(std::vector<std::uint8_t>{'p', 'l', 'a', 'i', 'n'})),
+            std::string::npos);
+  // A new client probes with 0: it gets the server's number and no stale bytes, then new output only.
+  const FlowReply probe = poll(s, 0, 1);
+  EXPECT_EQ(probe.packet, 1);
+  EXPECT_EQ(probe.data, "");
+  h.outgoing = "OK\r\n";
+  const FlowReply next = poll(s, probe.packet, 48);
+  EXPECT_EQ(next.packet, 2);
+  EXPECT_EQ(next.data, "OK\r\n");
 }
 
 TEST(ProtocolStreamFlow, ChannelsKeepTheirOwnPacketsAndUnheldChannelsEchoTheNumber) {

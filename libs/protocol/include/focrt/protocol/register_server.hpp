@@ -30,8 +30,10 @@
 //     and a new client's first poll (number 0) picks up where the server is.
 // Before the first packet the server holds packet 0 with no bytes. A poll without the reply bit changes
 // nothing. On channels at or above kStreamFlowChannels a 0x44 is answered with the poll's own number and
-// no bytes (those channels stay readable with 0x42). 0x42 reads new bytes as before and leaves the held
-// packet alone.
+// no bytes (those channels stay readable with 0x42). 0x42 reads new bytes as before and drops the held
+// packet's bytes (its number stays): moteus clients drain a stream with 0x42 polls before a session
+// (Stream.flush_read after "tel stop"), and a packet a previous client received but never acknowledged
+// must not then reach the new client's first 0x44 as if it were the answer to its command.
 #pragma once
 
 #include <array>
@@ -208,6 +210,7 @@ class RegisterServer {
         handle_flow_poll(op, r);
         return;
       }
+      if (op.kind == OpKind::kStreamPoll && op.start < kStreamFlowChannels) flow_[op.start].size = 0;
       std::size_t room = reply_.stream_room(op.start);
       if (op.kind == OpKind::kStreamPoll && op.count < room) room = op.count;
       std::array<std::uint8_t, kMaxFrameBytes> out{};

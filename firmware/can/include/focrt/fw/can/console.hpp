@@ -7,6 +7,10 @@
 //   conf write            -> persist to the simulated flash:  "OK\r\n" or "ERR flash full\r\n"
 //   conf load             -> reload from flash:               "OK\r\n" or "ERR <why>\r\n" (config unchanged)
 //   conf default          -> the firmware defaults (RAM only): "OK\r\n"
+//   tel stop              -> "OK\r\n": focrt streams no console telemetry, so there is none to stop (moteus
+//                            clients such as moteus_tool send it before every session)
+//   d stop                -> stop the servo (gates off, a latched fault cleared, as the register mode 0):
+//                            "OK\r\n" (moteus_tool --stop); the next register command takes over again
 // Key names and range checks are the firmware config's (config.hpp); a new value takes effect through
 // Servo::configure / set_config_value, which derive the ISR's parameters in the main loop and hand them
 // over by double buffer. Not RT; no heap; never blocks: a full output queue holds the rest of a long answer
@@ -82,6 +86,11 @@ class DiagnosticConsole {
     std::array<TextView, 5> tok{};
     const std::size_t n = split_tokens(line, tok);
     if (n == 0) return;  // an empty line gets no answer
+    if (n == 2 && tok[0] == TextView("tel") && tok[1] == TextView("stop")) return reply("OK");
+    if (n == 2 && tok[0] == TextView("d") && tok[1] == TextView("stop")) {
+      servo_.command(ServoCommand<T>{});  // the default command is mode kStopped
+      return reply("OK");
+    }
     if (n > tok.size() || !(tok[0] == TextView("conf"))) return reply("ERR unknown command");
     if (n < 2) return reply("ERR missing subcommand");
     const TextView sub = tok[1];
