@@ -55,6 +55,7 @@ struct Options {
   std::string motor = "x4114";
   double vbus_V = 24.0;
   double pwm_rate_Hz = 40000.0;  // the SIL's PWM/ISR rate (plant and servo alike)
+  double time_scale = 1.0;       // realtime pace: simulated seconds per wall second
   std::string flash_file;
   std::string input = "-";
   bool pty = false;  // serve the line protocol on a new pseudo-terminal
@@ -76,6 +77,8 @@ void usage() {
          "  --vbus V            bus voltage (default 24)\n"
          "  --pwm-rate HZ       simulated PWM/ISR rate, 15000..60000 (default 40000): lower costs less\n"
          "                      CPU per simulated second (servo.pwm_rate_hz's range)\n"
+         "  --time-scale K      realtime pace: K simulated seconds per wall second, 0 < K <= 1 (default\n"
+         "                      1): slow motion for a machine that cannot simulate in real time\n"
          "  --flash FILE        load the simulated flash from FILE at boot, save it back at exit\n"
          "                      (with several ids: FILE.N for id N)\n"
          "  --dt S              simulated seconds per frame line (default 0.001)\n"
@@ -145,6 +148,14 @@ std::optional<Options> parse_args(int argc, char** argv) {
         return std::nullopt;
       }
       o.pwm_rate_Hz = *n;
+    } else if (a == "--time-scale") {
+      const char* v = value();
+      const auto n = v ? number(v) : std::nullopt;
+      if (!n || !(*n > 0.0 && *n <= 1.0)) {
+        std::cerr << "focrt-fw-sim: --time-scale: expected 0 < K <= 1, got '" << (v ? v : "") << "'\n";
+        return std::nullopt;
+      }
+      o.time_scale = *n;
     } else if (a == "--flash") {
       const char* v = value();
       if (!v) return std::nullopt;
@@ -263,7 +274,8 @@ int run_lines(Controller& c, const Options& o) {
 // controller (each answers only its own id and broadcast); each reply goes back out on the bus. Realtime
 // pace: every frame already queued is served before the next catch-up step, and a step is at most
 // kMaxCatchUp_s of simulated time, so on a machine too slow for real time (an emulated guest) a reply
-// waits for at most one step's work, not one step per frame queued ahead of it.
+// waits for at most one step's work, not one step per frame queued ahead of it; while simulated time is
+// behind wall time the receive does not wait either (it would only idle the controllers further behind).
 constexpr double kMaxCatchUp_s = 0.001;
 
 int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>> controllers,
@@ -289,13 +301,16 @@ int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>>
   while (!g_stop.load()) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.duration_s > 0 && wall_s >= o.duration_s) break;
+    bool behind = false;
     if (!o.lockstep && !draining) {
       // Catch up to wall time, at most kMaxCatchUp_s per pass so frames keep being served on a machine
       // too slow for real time (simulated time then falls behind wall time; the summary shows by how much).
-      for (const auto& c : controllers) c->advance(std::min(wall_s - c->time_s(), kMaxCatchUp_s));
+      const double target_s = wall_s * o.time_scale;
+      for (const auto& c : controllers) c->advance(std::min(target_s - c->time_s(), kMaxCatchUp_s));
+      behind = target_s - controllers.front()->time_s() > kMaxCatchUp_s;
     }
     focrt::can::Received rx;
-    const auto st = bus.receive(rx, std::chrono::microseconds(draining ? 0 : 500));
+    const auto st = bus.receive(rx, std::chrono::microseconds(draining || behind ? 0 : 500));
     draining = st == focrt::can::Status::kOk && !o.lockstep;
     if (st == focrt::can::Status::kTimeout) continue;
     if (st != focrt::can::Status::kOk) {
