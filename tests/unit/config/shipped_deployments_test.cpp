@@ -39,9 +39,45 @@ TEST(ShippedDeployments, QuadrupedHasTwelveMotorsOnTwoBuses) {
   EXPECT_EQ(d->controller.joint.targets.size(), 12u);
 }
 
+// Wired as a Pi + pi3hat quadruped: four SocketCAN buses can0..can3, one leg (hip abduction, hip, knee) of
+// three controllers on each, ids 1-3 on the first port and so on; every joint has a target inside its
+// limits, and the command path runs at one rate.
+TEST(ShippedDeployments, SocketcanQuadrupedHasThreeMotorsOnEachOfFourBuses) {
+  const auto d = load_deployment(kDir + "/quadruped_socketcan.yaml");
+  ASSERT_TRUE(d.ok()) << d.error();
+  ASSERT_EQ(d->buses.size(), 4u);
+  ASSERT_EQ(d->motors.size(), 12u);
+  for (std::size_t b = 0; b < 4; ++b) {
+    EXPECT_EQ(d->buses[b].type, BusType::kSocketcan);
+    EXPECT_EQ(d->buses[b].interface, "can" + std::to_string(b));
+  }
+  const char* kJoints[] = {"hip_abd", "hip", "knee"};
+  for (std::size_t i = 0; i < 12; ++i) {
+    const MotorConfig& m = d->motors[i];
+    EXPECT_EQ(m.id, static_cast<int>(i) + 1);
+    EXPECT_EQ(m.bus, d->buses[i / 3].name) << m.joint;
+    const std::string suffix = std::string("_") + kJoints[i % 3];
+    EXPECT_EQ(m.joint.substr(m.joint.size() - suffix.size()), suffix) << m.joint;
+    const JointTarget* target = nullptr;
+    for (const auto& t : d->controller.joint.targets) {
+      if (t.joint == m.joint) target = &t;
+    }
+    ASSERT_NE(target, nullptr) << m.joint;
+    EXPECT_GT(target->position_rad, m.position_min_rad) << m.joint;
+    EXPECT_LT(target->position_rad, m.position_max_rad) << m.joint;
+  }
+  EXPECT_EQ(d->controller.output, CommandOutput::kPosition);
+  EXPECT_FALSE(d->allow_non_rt);
+  for (const char* p : {"focrt-can-transport", "focrt-supervisor", "focrt-impedance"}) {
+    ASSERT_TRUE(d->processes.count(p)) << p;
+    EXPECT_EQ(d->processes.at(p).rate_hz, d->processes.at("focrt-can-transport").rate_hz) << p;
+  }
+}
+
 TEST(ShippedDeployments, SetpointInputIsOffInEveryShippedDeploymentAndByDefault) {
   EXPECT_FALSE(TelemetryConfig{}.setpoints_enabled);
-  for (const char* name : {"sim_single_motor.yaml", "sim_leg.yaml", "sim_quadruped.yaml"}) {
+  for (const char* name :
+       {"sim_single_motor.yaml", "sim_leg.yaml", "sim_quadruped.yaml", "quadruped_socketcan.yaml"}) {
     const auto d = load_deployment(kDir + "/" + name);
     ASSERT_TRUE(d.ok()) << d.error();
     EXPECT_FALSE(d->telemetry.setpoints_enabled) << name;
