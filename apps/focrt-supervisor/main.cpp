@@ -168,6 +168,10 @@ int main(int argc, char** argv) {
       if (!have_states) continue;   // the transport is not up yet: it could not proxy the requests
       interfaces::DiagnosticReply reply;
       while (diag_sub->take(reply)) {
+        // An exchange the transport gave up on (no complete answer within its timeout, e.g. a frame lost
+        // on the bus or a controller busy) is retried like a missing reply: the pusher resends it after
+        // its reply timeout, up to its attempts. Only an answer decides that a key failed.
+        if (reply.result == interfaces::DiagnosticResult::kTimeout) continue;
         pusher.on_reply(reply.motor_id, static_cast<std::uint32_t>(reply.seq), reply.text_view(),
                         reply.ok != 0, now);
       }
