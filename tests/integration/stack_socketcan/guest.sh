@@ -78,9 +78,9 @@ if [ -z "$transport" ]; then
   log "no focrt-can-transport pid in the launcher's output"
   rc=1
 else
-  kill -KILL "$transport"
+  kill -"${KILL_SIGNAL:-KILL}" "$transport"
   killed_ms=$(now_ms)
-  log "SIGKILL focrt-can-transport (pid $transport); querying every controller's mode after the firmware watchdog (${WATCHDOG_S} s) + ${MARGIN_S} s"
+  log "SIG${KILL_SIGNAL:-KILL} focrt-can-transport (pid $transport); querying every controller's mode after the firmware watchdog (${WATCHDOG_S} s) + ${MARGIN_S} s"
   sleep "$(awk -v w="$WATCHDOG_S" -v m="$MARGIN_S" 'BEGIN { print w + m }')"
   # Raw CAN-FD frames, from the moteus register protocol: arbitration id 0x8000 | destination (bit 15: reply
   # wanted; source 0), data 0x11 0x00 = read one int8 register starting at register 0x000 (mode). The reply

@@ -18,8 +18,10 @@
 #     (command_timeout_s of simulated time) expires after command_timeout_s / TIME_SCALE wall seconds
 #     (0.2 s), and the joints move in the controllers' time (see the tolerance below);
 #   - the command path at RATE_HZ instead of 400 Hz (rate_hz of transport, supervisor, impedance): the
-#     guest sends, answers and collects 12 exchanges in well under its 12 ms reply deadline, which the
-#     check asserts (the supervisor stays running: no stale-motor fault in the window);
+#     guest sends, answers and collects 12 exchanges well within its 24 ms reply deadline, and the
+#     supervisor's 4 missed replies in a row are 160 ms, longer than the stalls this shared host gives the
+#     guest (at 50 Hz, 80 ms, one run in a few faulted on a stale motor while other builds ran); the check
+#     asserts it (the supervisor stays running: no stale-motor fault in the window);
 #   - the knees' position_max_rad -0.3 -> 0.3: the simulated controllers boot at 0 rad, which a real knee
 #     never reads in this zero convention (the supervisor would fault on the position limit at once);
 #   - telemetry off: no DDS participant in the guest (the DDS path has its own tests), so the guest's two
@@ -49,11 +51,11 @@ done
 here=$(cd "$(dirname "$0")" && pwd)
 log() { printf '[stack-socketcan] %s\n' "$*" >&2; }
 
-RATE_HZ=${FOCRT_STACK_RATE_HZ:-50}
+RATE_HZ=${FOCRT_STACK_RATE_HZ:-25}
 PWM_HZ=${FOCRT_STACK_PWM_HZ-15000}
 TIME_SCALE=${FOCRT_STACK_TIME_SCALE:-0.25}
-AMPLITUDE_RAD=0.15
-PERIOD_S=4.0
+AMPLITUDE_RAD=0.1
+PERIOD_S=6.0
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -79,18 +81,22 @@ watchdog_s=$(sed -n -E 's/^  command_timeout_s: ([0-9.]+)$/\1/p' "$dep")
 [[ -n $watchdog_s ]] || { log "no supervisor.command_timeout_s in $deployment"; exit 1; }
 
 # Tracking tolerance, from the reference's speed, the command path's delay and the gains (not from a
-# run's output). With v_max = AMPLITUDE_RAD * 2 pi / PERIOD_S = 0.236 rad/s:
+# run's output). With v_max = AMPLITUDE_RAD * 2 pi / PERIOD_S = 0.105 rad/s:
 #   - a MotorStates sample answers the command computed from the previous sample: the reference has moved
-#     on by up to v_max / RATE_HZ = 4.7 mrad;
-#   - in the controllers' slow-motion time the reference moves 1 / TIME_SCALE = 4 x faster (0.94 rad/s)
-#     while the velocity feed-forward they get is in wall-clock units (0.236 rad/s), so the position loop
-#     follows with kp e = kd (v_sim - v_ff): e = (1.0 / 40) * 0.71 = 17.7 mrad (controller.joint gains;
-#     the inertia term is 0.2 mrad);
+#     on by up to v_max / RATE_HZ = 4.2 mrad;
+#   - in the controllers' slow-motion time the reference moves 1 / TIME_SCALE = 4 x faster (0.42 rad/s)
+#     while the velocity feed-forward they get is in wall-clock units (0.105 rad/s), so the position loop
+#     follows with kp e = kd (v_sim - v_ff): e = (1.0 / 40) * 0.31 = 7.9 mrad (controller.joint gains;
+#     the inertia term is under 0.1 mrad);
 #   - the int16 wire resolution is 0.0001 rev at the motor = 0.1 mrad at the joint.
-# About 22 mrad in all; 0.05 rad (2.9 deg) leaves room for five more periods of command delay when the
-# guest stalls. A dead command path, a joint left at its start position, or commands and states converted
-# with different signs or gears is off by 0.15 rad or more.
-TOLERANCE_RAD=0.05
+# About 12 mrad in all; 0.05 rad (2.9 deg) leaves room for 0.35 s more command delay (a guest stall: the
+# reference moves on, the controllers hold the last command). A dead command path, a joint left at its
+# start position, or commands and states converted with different signs or gears is off by 0.1 rad or
+# more.
+TOLERANCE_RAD=${FOCRT_STACK_TOLERANCE_RAD:-0.05}
+# Controls (not the test): FOCRT_STACK_TOLERANCE_RAD=0.005 must fail the tracking verdict, and
+# FOCRT_STACK_KILL_SIGNAL=TERM (the transport then stops every motor itself: mode 0) the watchdog verdict.
+KILL_SIGNAL=${FOCRT_STACK_KILL_SIGNAL:-KILL}
 cat >"$work/test.env" <<EOF
 # SETTLE_S: the start-up slew to the stance at the firmware's trajectory limits (3 rev/s, 30 rev/s^2 at the
 # motor: 1.4 rad at the knee = 8.4 rad at the motor) takes 0.55 s simulated = 2.2 s wall.
@@ -102,6 +108,7 @@ TOLERANCE_RAD=$TOLERANCE_RAD
 MIN_RATE_HZ=$(awk -v r="$RATE_HZ" 'BEGIN { print r * 0.5 }')
 WATCHDOG_S=$(awk -v w="$watchdog_s" -v k="$TIME_SCALE" 'BEGIN { print w / k }')
 MARGIN_S=2
+KILL_SIGNAL=$KILL_SIGNAL
 FW_SIM_ARGS="${PWM_HZ:+--pwm-rate $PWM_HZ} --time-scale $TIME_SCALE"
 EOF
 log "test deployment: rate ${RATE_HZ} Hz, telemetry off, targets +- ${AMPLITUDE_RAD} rad / ${PERIOD_S} s; fw-sim PWM ${PWM_HZ} Hz at ${TIME_SCALE} x real time; tolerance ${TOLERANCE_RAD} rad; firmware watchdog ${watchdog_s} s simulated"
