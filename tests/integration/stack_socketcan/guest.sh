@@ -3,7 +3,8 @@
 # modules are loaded): the whole host stack on four vcan interfaces against simulated controllers on the
 # same interfaces.
 #   1. /dev/shm, lo, can0..can3 (vcan, CAN-FD MTU 72);
-#   2. one focrt-fw-sim per interface serving its three controller ids (realtime pace);
+#   2. one focrt-fw-sim per interface serving its three controller ids (realtime pace, in the slow motion
+#      FW_SIM_ARGS asks for);
 #   3. `focrt launch` of the test deployment (/data/deployment.yaml): iox-roudi, focrt-can-transport,
 #      focrt-supervisor, focrt-impedance;
 #   4. stack_socketcan_check: every joint tracks its target for the window (observer rings);
@@ -14,7 +15,8 @@
 #      gone);
 #   6. the logs on the console; exit 0 only if steps 4 and 5 passed.
 # Parameters come from /data/test.env (written by run_stack_socketcan.sh): WINDOW_S, SETTLE_S, TOLERANCE_RAD,
-# MIN_RATE_HZ, WATCHDOG_S (the firmware watchdog in wall seconds), MARGIN_S, FW_SIM_ARGS.
+# MIN_RATE_HZ, WATCHDOG_S (the firmware watchdog in wall seconds), MARGIN_S, FW_SIM_ARGS, KILL_SIGNAL (KILL;
+# TERM only as a control, which must fail step 5).
 set -u
 . /data/test.env
 export PATH=/bin
@@ -45,8 +47,7 @@ for i in 0 1 2 3; do
   focrt-fw-sim --can can$i --id $a --id $((a + 1)) --id $((a + 2)) $FW_SIM_ARGS \
     >/tmp/logs/fw-sim-can$i.log 2>&1 &
   sims="$sims $!"
-  # They take every cycle the emulated CPUs have: at nice 19 until the stack is up, or RouDi misses the
-  # launcher's 5 s start-up limit.
+  # At nice 19 until the stack is up: RouDi must come up within the launcher's 5 s on the emulated CPUs.
   renice 19 -p $! >/dev/null
 done
 sleep 1
