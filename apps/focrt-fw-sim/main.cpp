@@ -297,7 +297,8 @@ int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>>
   std::uint64_t frames = 0;
   std::uint64_t replies = 0;
   std::uint64_t send_failures = 0;
-  bool draining = false;  // the last receive returned a frame: serve the queue before advancing
+  std::uint64_t not_applied = 0;  // malformed frames addressed to one of our controllers
+  bool draining = false;          // the last receive returned a frame: serve the queue before advancing
   while (!g_stop.load()) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.duration_s > 0 && wall_s >= o.duration_s) break;
@@ -320,7 +321,15 @@ int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>>
     if (rx.is_error) continue;
     ++frames;
     for (const auto& c : controllers) {
-      if (const auto reply = c->on_frame(rx.frame)) {
+      const auto reply = c->on_frame(rx.frame);
+      const auto& result = c->last_result();
+      if (result.addressed && !result.parse.ok() && not_applied++ == 0) {
+        std::cerr << "focrt-fw-sim: frame 0x" << std::hex << rx.frame.id << std::dec << " to id "
+                  << static_cast<int>(c->id())
+                  << " not applied: " << focrt::protocol::to_string(result.parse.error) << " at byte "
+                  << result.parse.offset << " (further ones only counted)\n";
+      }
+      if (reply) {
         const auto s = bus.send(*reply);
         if (s == focrt::can::Status::kOk) {
           ++replies;
@@ -336,6 +345,7 @@ int serve_bus(focrt::can::Bus& bus, std::span<const std::unique_ptr<Controller>>
   }
   std::cerr << "focrt-fw-sim: " << frames << " frames, " << replies << " replies";
   if (send_failures > 0) std::cerr << ", " << send_failures << " replies not sent";
+  if (not_applied > 0) std::cerr << ", " << not_applied << " malformed frames not applied";
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << ", simulated " << controllers.front()->time_s() << " s in " << wall_s << " s\n";
   return 0;

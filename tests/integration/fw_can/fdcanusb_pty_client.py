@@ -317,12 +317,15 @@ class FdcanusbPty(unittest.TestCase):
             c.close()
             rc, wall_s, err = sim.stop()
         self.assertEqual(rc, 0, err)
-        m = re.search(r"(\d+) lines, (\d+) answered ERR or refused, (\d+) frames, simulated ([0-9.e+-]+) s", err)
+        m = re.search(
+            r"(\d+) lines, (\d+) answered ERR or refused, (\d+) frames, (\d+) not applied, simulated ([0-9.e+-]+) s",
+            err)
         self.assertIsNotNone(m, err)
         self.assertEqual(int(m.group(2)), 0, err)
+        self.assertEqual(int(m.group(4)), 0, err)  # every frame of the session was well formed
         # Simulated time followed wall time (not one step per line).
-        self.assertGreater(float(m.group(4)), 0.6)
-        self.assertLess(float(m.group(4)), wall_s + 0.1)
+        self.assertGreater(float(m.group(5)), 0.6)
+        self.assertLess(float(m.group(5)), wall_s + 0.1)
 
     def test_checksums_switch_on_with_a_valid_one(self):
         sim = Sim()
@@ -409,7 +412,11 @@ class FdcanusbPty(unittest.TestCase):
                 self.assertEqual(frames[0].is_fd, True)
                 self.assertEqual(frames[0].bitrate_switch, "b" not in flags, flags)
             final, _, frames = c.command("can ext 8001 %s BF" % padded_hex(QUERY), expect_rcv=1)
-            self.assertEqual((final, frames[0].is_extended_id), ("OK", True))
+            self.assertEqual(final, "OK")
+            # A frame the adapter accepts but whose register payload is malformed (a write subframe cut
+            # short): the controller ignores it as on the wire, and the session counts it.
+            final, _, frames = c.command("can send 8001 01 BF")
+            self.assertEqual((final, frames), ("OK", []))
         finally:
             c.close()
             rc, _, err = sim.stop()
@@ -418,6 +425,8 @@ class FdcanusbPty(unittest.TestCase):
         self.assertIsNotNone(m, err)
         self.assertEqual(int(m.group(1)), len(bad), err)
         self.assertIn("data: odd number of hex digits", err)  # the operator's log names the field
+        self.assertIn("frame not applied: truncated_varuint at byte 1", err)
+        self.assertIn(" 1 not applied,", err)
 
     def test_adapter_commands(self):
         sim = Sim()

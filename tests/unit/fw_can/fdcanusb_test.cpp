@@ -236,6 +236,22 @@ TEST(FdcanusbAdapter, AValidChecksumSwitchesChecksumsOnForEveryLine) {
   EXPECT_EQ(echo.seen.size(), 2u);
 }
 
+// moteus validates the CRC over the line as received, up to the '*': leading spaces are part of it.
+TEST(FdcanusbAdapter, TheChecksumCoversLeadingSpaces) {
+  FdcanusbAdapter a;
+  Echo echo;
+  std::vector<std::string> out;
+  a.handle(checksum_of("  can send 8001 1100 BF ") + "\r", std::ref(echo), out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0], checksum_of("OK "));
+  out.clear();
+  // The same checksum without the spaces it was computed over is wrong.
+  std::string stripped = checksum_of("  can send 8001 1100 BF ");
+  stripped.erase(0, 2);
+  EXPECT_TRUE(a.handle(stripped, std::ref(echo), out).refused);
+  EXPECT_EQ(out, std::vector<std::string>{checksum_of("ERR checksum ")});
+}
+
 TEST(FdcanusbAdapter, AWrongChecksumIsRefusedAndSwitchesNothingOn) {
   FdcanusbAdapter a;
   Echo echo;
@@ -271,8 +287,11 @@ TEST(FdcanusbAdapter, BusStateAndConfiguration) {
   EXPECT_EQ(run("can send 8001 11 BF"), std::vector<std::string>{"ERR not in BusOn state"});
   EXPECT_EQ(run("conf set can.fdcan_frame 0"), std::vector<std::string>{"OK"});
   EXPECT_EQ(run("conf get can.fdcan_frame"), (std::vector<std::string>{"0", "OK"}));
-  EXPECT_EQ(run("conf set can.fdcan_frame x"), std::vector<std::string>{"ERR bad value"});
-  EXPECT_EQ(run("conf get can.nope"), std::vector<std::string>{"ERR unknown key"});
+  // mjlib's persistent-config answers, which the fdcanusb firmware gives.
+  EXPECT_EQ(run("conf set can.fdcan_frame x"), std::vector<std::string>{"ERR error setting"});
+  EXPECT_EQ(run("conf set can.nope 1"), std::vector<std::string>{"ERR error setting"});
+  EXPECT_EQ(run("conf get can.nope"), std::vector<std::string>{"ERR error reading"});
+  EXPECT_EQ(run("conf get servo.max_current_A"), std::vector<std::string>{"ERR unknown group"});
   EXPECT_EQ(run("can on"), std::vector<std::string>{"OK"});
   run("can send 0001 11");  // no flags: the configured default, now classic
   ASSERT_FALSE(echo.seen.empty());

@@ -293,7 +293,10 @@ FdcanusbAdapter::Outcome FdcanusbAdapter::refuse(std::vector<std::string>& out, 
 
 FdcanusbAdapter::Outcome FdcanusbAdapter::handle(std::string_view line, const Deliver& deliver,
                                                  std::vector<std::string>& out) {
-  std::string_view l = trim(line);
+  // The checksum covers the line as the client wrote it up to the '*' (leading spaces included, as moteus
+  // validates it); only the line ending and trailing spaces are not part of it.
+  std::string_view l = line;
+  while (!l.empty() && std::isspace(static_cast<unsigned char>(l.back()))) l.remove_suffix(1);
   const std::size_t star = l.rfind('*');
   const bool has_checksum = star != std::string_view::npos && star + 3 == l.size() &&
                             hex_digit(l[star + 1]) >= 0 && hex_digit(l[star + 2]) >= 0;
@@ -388,8 +391,14 @@ FdcanusbAdapter::Outcome FdcanusbAdapter::conf_command(std::string_view rest, st
     for (auto& [k, val] : values_) {
       if (k == key) v = &val;
     }
-    if (v == nullptr)
-      return refuse(out, {"unknown key", "key", cat({"'", key, "' is not an adapter setting"})});
+    // The fdcanusb's configuration answers (mjlib's persistent config): a key outside the adapter's one group
+    // "can" is an unknown group; an unknown field in it cannot be read or set.
+    if (v == nullptr && key.substr(0, key.find('.')) != "can")
+      return refuse(out, {"unknown group", "key", cat({"'", key, "' is not in the adapter's group 'can'"})});
+    if (v == nullptr) {
+      return refuse(out, {verb == "get" ? "error reading" : "error setting", "key",
+                          cat({"'", key, "' is not an adapter setting"})});
+    }
     if (verb == "get") {
       if (!text.empty()) return refuse(out, {"too many arguments", "value", "'conf get' takes one key"});
       emit(out, *v);
@@ -399,7 +408,7 @@ FdcanusbAdapter::Outcome FdcanusbAdapter::conf_command(std::string_view rest, st
     if (text.empty()) return refuse(out, {"insufficient options", "value", "'conf set' needs a value"});
     if (!trim(rest).empty())
       return refuse(out, {"too many arguments", "value", "'conf set' takes a key and a value"});
-    if (!number(text)) return refuse(out, {"bad value", "value", cat({"'", text, "' is not a number"})});
+    if (!number(text)) return refuse(out, {"error setting", "value", cat({"'", text, "' is not a number"})});
     *v = std::string(text);
     emit(out, "OK");  // takes effect at the next 'can on', as on the fdcanusb
     return {};

@@ -53,7 +53,10 @@ std::optional<focrt::can::Frame> LineSession::serve(const focrt::can::Frame& fra
   ++frames_;
   auto reply = server_.on_frame(frame);
   const std::string why = server_.refusal();
-  if (!why.empty()) log_ << "focrt-fw-sim: line " << lines_ << ": frame not applied: " << why << "\n";
+  if (!why.empty()) {
+    ++frames_not_applied_;
+    log_ << "focrt-fw-sim: line " << lines_ << ": frame not applied: " << why << "\n";
+  }
   return reply;
 }
 
@@ -74,8 +77,9 @@ void LineSession::handle(std::string_view text, std::vector<std::string>& out) {
 
   if (!candump && !cansend && !wait) {
     // The fdcanusb protocol (and its answer to anything it does not know).
+    // The adapter gets the line as written: a checksum covers its leading spaces too.
     const auto o = adapter_.handle(
-        t, [this](const focrt::can::Frame& f) { return serve(f); }, out);
+        text, [this](const focrt::can::Frame& f) { return serve(f); }, out);
     if (o.refused) report(o.fault.field, o.fault.detail);
     if (o.sent && pace_ == Pace::kScript) server_.advance(options_.dt_s);
     return;
@@ -122,6 +126,10 @@ int run_script(FrameServer& server, const LineSessionOptions& options, std::istr
     for (const auto& a : answers) out << a << "\n";
   }
   out.flush();
+  if (s.frames_not_applied() > 0) {
+    // As on the wire: the controller ignored those frames (each one is named above), and the script goes on.
+    log << "focrt-fw-sim: " << s.frames_not_applied() << " of " << s.frames() << " frames not applied\n";
+  }
   if (s.refused() == 0) return 0;
   log << "focrt-fw-sim: " << s.refused() << " of " << s.lines() << " lines refused\n";
   return 1;
@@ -217,7 +225,8 @@ int serve_realtime(FrameServer& server, const RealtimeOptions& options, std::ost
   }
   catch_up();
   log << options.name << ": " << s.lines() << " lines, " << s.refused() << " answered ERR or refused, "
-      << s.frames() << " frames, simulated " << server.time_s() << " s";
+      << s.frames() << " frames, " << s.frames_not_applied() << " not applied, simulated " << server.time_s()
+      << " s";
   if (dropped_lines > 0) log << ", " << dropped_lines << " answer lines dropped (no reader)";
   log << "\n";
   return rc;

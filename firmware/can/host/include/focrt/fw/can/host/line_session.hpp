@@ -81,6 +81,8 @@ class LineSession {
 
   [[nodiscard]] std::size_t lines() const { return lines_; }
   [[nodiscard]] std::size_t refused() const { return refused_; }
+  // Frames that reached the controller, were addressed to it and were malformed (not applied, not answered).
+  [[nodiscard]] std::size_t frames_not_applied() const { return frames_not_applied_; }
   [[nodiscard]] std::size_t frames() const { return frames_; }
   [[nodiscard]] const FdcanusbAdapter& adapter() const { return adapter_; }
 
@@ -97,6 +99,7 @@ class LineSession {
   std::optional<std::int64_t> last_us_;  // previous candump timestamp
   std::size_t lines_ = 0;
   std::size_t refused_ = 0;
+  std::size_t frames_not_applied_ = 0;
   std::size_t frames_ = 0;
 };
 
