@@ -13,9 +13,11 @@
 #      here from the protocol, nothing of focrt's) and candump: every one must answer 11 (position timeout:
 #      its own watchdog stopped it; nothing else can have, the transport that could send a stop frame is
 #      gone);
-#   6. the logs on the console; exit 0 only if steps 4 and 5 passed.
+#   6. the controllers' clocks kept their pace (each fw-sim's summary); the logs on the console; exit 0
+#      only if steps 4, 5 and 6 passed.
 # Parameters come from /data/test.env (written by run_stack_socketcan.sh): WINDOW_S, SETTLE_S, TOLERANCE_RAD,
-# MIN_RATE_HZ, WATCHDOG_S (the firmware watchdog in wall seconds), MARGIN_S, FW_SIM_ARGS, KILL_SIGNAL (KILL;
+# MIN_RATE_HZ, WATCHDOG_S (the firmware watchdog in wall seconds), MARGIN_S, FW_SIM_ARGS, TIME_SCALE (the
+# --time-scale in FW_SIM_ARGS), KILL_SIGNAL (KILL;
 # TERM only as a control, which must fail step 5).
 set -u
 . /data/test.env
@@ -130,6 +132,16 @@ wait "$launcher"
 log "focrt launch exited with status $?"
 for p in $sims; do kill -TERM "$p"; done
 for p in $sims; do wait "$p"; done
+# The premise of the watchdog wait and of the tolerance: the controllers kept their clock at TIME_SCALE x
+# wall time (they did not fall behind). Each summary ends "simulated X s in Y s".
+for i in 0 1 2 3; do
+  if ! awk -v k="$TIME_SCALE" '/simulated .* s in .* s$/ { sim = $(NF - 4); wall = $(NF - 1) }
+        END { printf "[guest] can%s controllers: simulated %.2f s in %.2f s wall (%.3f x)\n", i, sim, wall, sim / wall;
+              exit !(wall > 0 && sim >= 0.95 * k * wall) }' i=$i /tmp/logs/fw-sim-can$i.log; then
+    log "the controllers on can$i fell behind ${TIME_SCALE} x real time"
+    rc=1
+  fi
+done
 for f in top.txt launch.stderr iox-roudi.log focrt-can-transport.log focrt-supervisor.log focrt-impedance.log fw-sim-can0.log \
   fw-sim-can1.log fw-sim-can2.log fw-sim-can3.log; do
   echo "----- $f"

@@ -110,6 +110,7 @@ WATCHDOG_S=$(awk -v w="$watchdog_s" -v k="$TIME_SCALE" 'BEGIN { print w / k }')
 MARGIN_S=2
 KILL_SIGNAL=$KILL_SIGNAL
 FW_SIM_ARGS="${PWM_HZ:+--pwm-rate $PWM_HZ} --time-scale $TIME_SCALE"
+TIME_SCALE=$TIME_SCALE
 EOF
 log "test deployment: rate ${RATE_HZ} Hz, telemetry off, targets +- ${AMPLITUDE_RAD} rad / ${PERIOD_S} s; fw-sim PWM ${PWM_HZ} Hz at ${TIME_SCALE} x real time; tolerance ${TOLERANCE_RAD} rad; firmware watchdog ${watchdog_s} s simulated"
 
