@@ -13,7 +13,9 @@
 # the supervisor (correctly) faults; so:
 #   - focrt-fw-sim --pwm-rate PWM_HZ: the firmware's lowest PWM rate, 2.7 x less work than 40 kHz;
 #   - focrt-fw-sim --time-scale TIME_SCALE: the controllers run in slow motion (0.25 simulated seconds per
-#     wall second) and keep up with that, so they idle between frames and answer at once; the stack's
+#     wall second) and keep up with that (0.250 x measured in every run, also with a second guest running),
+#     so they idle between frames and answer at once (at 1 x they reached 0.67-1.0 x real time from run to
+#     run, and in both runs tried a controller faulted and the supervisor went safe); the stack's
 #     clock is the guest's wall clock. Consequences the verdicts allow for: the firmware watchdog
 #     (command_timeout_s of simulated time) expires after command_timeout_s / TIME_SCALE wall seconds
 #     (0.2 s), and the joints move in the controllers' time (see the tolerance below);

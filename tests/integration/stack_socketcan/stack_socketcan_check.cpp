@@ -151,9 +151,10 @@ int main(int argc, char** argv) {
   while (!(have_sup && sup.state == fi::SupervisorState::kRunning)) {
     poll_status();
     if (have_sup && (sup.state == fi::SupervisorState::kFault || sup.state == fi::SupervisorState::kSafe)) {
-      std::printf("FOCRT-STACK-TRACK FAILED: supervisor %s before running (reason %d, motor %d)\n",
-                  state_name(sup.state), static_cast<int>(sup.fault_reason),
-                  static_cast<int>(sup.faulted_motor_id));
+      std::printf(
+          "FOCRT-STACK-TRACK FAILED: supervisor %s before running (reason %d, motor %d, fault code %d)\n",
+          state_name(sup.state), static_cast<int>(sup.fault_reason), static_cast<int>(sup.faulted_motor_id),
+          static_cast<int>(sup.fault_code));
       return 1;
     }
     if (focrt::rt::now_ns() > wait_end) {
@@ -182,7 +183,8 @@ int main(int argc, char** argv) {
       if (failure.empty()) {
         failure = std::string("supervisor ") + state_name(sup.state) + " (reason " +
                   std::to_string(static_cast<int>(sup.fault_reason)) + ", motor " +
-                  std::to_string(static_cast<int>(sup.faulted_motor_id)) + ")";
+                  std::to_string(static_cast<int>(sup.faulted_motor_id)) + ", fault code " +
+                  std::to_string(static_cast<int>(sup.fault_code)) + ")";
       }
     }
     while (states.take(s)) {
