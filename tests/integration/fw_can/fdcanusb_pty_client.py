@@ -271,7 +271,8 @@ class FdcanusbPty(unittest.TestCase):
             # Stop, with the default query: mode, position/velocity/torque (float), voltage/temperature/fault.
             f = c.transaction(1, write(INT8, MODE, [0]) + QUERY)
             self.assertEqual(f.arbitration_id, 0x0100)  # from servo 1 to host 0
-            self.assertTrue(f.is_extended_id and f.bitrate_switch and f.is_fd, f.flags)
+            # As moteus firmware answers: 0x100 fits 11 bits, so a standard id ('e'); FD and BRS as asked.
+            self.assertTrue(not f.is_extended_id and f.bitrate_switch and f.is_fd, f.flags)
             self.assertIn("r", f.flags)
             r = parse_registers(f.data)
             self.assertEqual(r[MODE], 0)
@@ -371,7 +372,7 @@ class FdcanusbPty(unittest.TestCase):
             c.write_line(line, checksum=False)  # a plain line is still served, answered without checksums
             self.assertEqual(c.read_line(), "OK")
             answer = c.read_line()
-            self.assertTrue(answer.startswith("rcv 0100 ") and answer.endswith(" E B F r"), answer)
+            self.assertTrue(answer.startswith("rcv 0100 ") and answer.endswith(" e B F r"), answer)
         finally:
             c.close()
             sim.stop()

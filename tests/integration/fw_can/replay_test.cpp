@@ -135,7 +135,8 @@ TEST(FwSimReplay, FdcanusbConsoleScriptAnswersConfGet) {
     EXPECT_EQ(std::stoul(id, nullptr, 16), 0x100u) << l;
     std::vector<std::string> flags;
     for (std::string f; fields >> f;) flags.push_back(f);
-    EXPECT_EQ(flags, (std::vector<std::string>{"E", "B", "F", "r"})) << l;  // extended, BRS, FD, data
+    // Standard id (0x100 fits 11 bits, as moteus answers), BRS and FD as the request, a data frame.
+    EXPECT_EQ(flags, (std::vector<std::string>{"e", "B", "F", "r"})) << l;
     std::vector<std::uint8_t> bytes;
     for (std::size_t i = 0; i + 1 < hex.size(); i += 2)
       bytes.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));

@@ -101,11 +101,12 @@ else
   wait "$dump" 2>/dev/null
   log "queries sent $((asked_ms - killed_ms)) ms after the kill; frames seen:"
   cat /tmp/logs/query.candump
-  # candump -L: "(time) canN 00000100##<flags><hex data>" ; the replies are ids 0x100..0xC00.
+  # candump -L: "(time) canN 100##<flags><hex data>"; the replies come from the standard ids 0x100..0xC00
+  # (source << 8 | destination fits 11 bits, so moteus firmware answers with a standard frame).
   modes_ok=1
   for id in 1 2 3 4 5 6 7 8 9 10 11 12; do
     bus=$(((id - 1) / 3))
-    reply_id=$(printf '%08X' $((id << 8)))
+    reply_id=$(printf '%03X' $((id << 8)))
     data=$(awk -v b="can$bus" -v r="$reply_id" '$2 == b && index($3, r "##") == 1 { print substr($3, length(r) + 4) }' \
       /tmp/logs/query.candump | tail -1)
     case $data in

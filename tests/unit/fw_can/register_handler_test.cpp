@@ -131,6 +131,50 @@ TEST(FwCanRegisters, ReplySwapsSourceAndDestinationAndKeepsThePrefix) {
   EXPECT_TRUE(reply->extended);
 }
 
+// The reply's frame format is what moteus firmware sends (fdcan_micro_server / fdcan.cc): an id that fits
+// 11 bits goes out as a standard id whatever the request used, a classic request whose reply fits 8 bytes
+// gets a classic reply, and bit-rate switching follows the request.
+TEST(FwCanRegisters, ReplyFrameFormatIsTheOneMoteusSends) {
+  Controller c(x4114_config(1));
+  // Read mode (int8, 1 register): the reply 21 00 <mode> is 3 bytes.
+  const std::uint8_t read_mode[] = {0x11, 0x00};
+  auto request = frame_of(0x8001, read_mode);  // 0x8001 needs 29 bits: extended
+  ASSERT_TRUE(request.extended);
+  request.fd = false;
+  request.brs = false;
+  auto reply = c.on_frame(request);
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->id, 0x100u);
+  EXPECT_FALSE(reply->extended);  // 0x100 fits 11 bits
+  EXPECT_FALSE(reply->fd);        // classic request, 3-byte reply
+  EXPECT_FALSE(reply->brs);
+  EXPECT_EQ(reply->len, 3);
+
+  request.fd = true;
+  request.brs = true;
+  reply = c.on_frame(request);
+  ASSERT_TRUE(reply);
+  EXPECT_TRUE(reply->fd);
+  EXPECT_TRUE(reply->brs);
+  request.brs = false;
+  reply = c.on_frame(request);
+  ASSERT_TRUE(reply);
+  EXPECT_TRUE(reply->fd);
+  EXPECT_FALSE(reply->brs);
+
+  // A classic request whose reply needs more than 8 bytes: position, velocity and torque as floats
+  // (0x1F: read 3 floats from register 0x001) come back as 2F 01 + 12 bytes, in CAN-FD.
+  const std::uint8_t read_three_floats[] = {0x1F, 0x01};
+  auto classic = frame_of(0x8001, read_three_floats);
+  classic.fd = false;
+  classic.brs = false;
+  reply = c.on_frame(classic);
+  ASSERT_TRUE(reply);
+  EXPECT_GE(reply->len, 14);
+  EXPECT_TRUE(reply->fd);
+  EXPECT_FALSE(reply->brs);
+}
+
 TEST(FwCanRegisters, FramesForAnotherIdAreIgnored) {
   Controller c(x4114_config(1));
   protocol::FrameWriter w;

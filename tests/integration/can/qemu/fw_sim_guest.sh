@@ -47,9 +47,10 @@ decode() {
 }
 
 # ask ID_HEX DATA_HEX REPLY_ID: sends one CAN-FD frame (BRS) and prints the decoded reply from REPLY_ID
+# (a standard id, e.g. 100: moteus firmware answers from an 11-bit id when source << 8 | destination fits)
 # (nothing if none comes within 2 s).
 ask() {
-  candump -L -n 1 -T 2000 "vcan0,$3:1FFFFFFF" >/tmp/reply &
+  candump -L -n 1 -T 2000 "vcan0,$3:7FF" >/tmp/reply &
   cd_pid=$!
   usleep 300000
   cansend vcan0 "$1##1$2"
@@ -59,7 +60,7 @@ ask() {
 }
 # ask_raw ID_HEX DATA_HEX REPLY_ID: like ask, but prints the reply's payload as lower-case hex.
 ask_raw() {
-  candump -L -n 1 -T 2000 "vcan0,$3:1FFFFFFF" >/tmp/reply &
+  candump -L -n 1 -T 2000 "vcan0,$3:7FF" >/tmp/reply &
   cd_pid=$!
   usleep 300000
   cansend vcan0 "$1##1$2"
@@ -83,7 +84,7 @@ cat /tmp/fw_sim.err
 # 15 0d (read voltage), NOP padding to the CAN-FD length 12.
 STOP_QUERY=01000011001501150d505050
 for id in 1 2; do
-  r=$(ask 0000800$id "$STOP_QUERY" 00000${id}00)
+  r=$(ask 0000800$id "$STOP_QUERY" ${id}00)
   echo "id $id stop+query reply: $(tr '\n' ' ' </tmp/reply)"
   echo "$r"
   check "id $id answers from 0x${id}00" [ -n "$r" ]
@@ -93,20 +94,20 @@ for id in 1 2; do
 done
 
 # 2. A frame for an id nobody serves gets no reply.
-r=$(ask 00008003 "$STOP_QUERY" 00000300)
+r=$(ask 00008003 "$STOP_QUERY" 300)
 check "id 3 (not served): no reply" [ -z "$r" ]
 
 # 3. Position mode on id 2: target 0.1 rev (int16 1000 = e8 03), watchdog 5 s (5000 = 88 13); then queries
 # until the position settles (simulated time may run slower than wall time in this TCG guest).
 MOVE=01000a0520e8030527881311001501150d505050 # mode := 10, 0x020 := 1000, 0x027 := 5000, the query, NOPs
 QUERY=11001501150d                                 # read mode, position, voltage (6 bytes)
-r=$(ask 00008002 "$MOVE" 00000200)
+r=$(ask 00008002 "$MOVE" 200)
 echo "id 2 position command reply: $(tr '\n' ' ' </tmp/reply)"
 # The query in the command frame reports the state before the command took effect (as on moteus): mode 0.
 check "id 2 command frame answered with the state before it: mode 0" within "$(value "$r" 0)" 0 0
 settled=0
 for i in $(seq 1 40); do
-  r=$(ask 00008002 "$QUERY" 00000200)
+  r=$(ask 00008002 "$QUERY" 200)
   p=$(value "$r" 1)
   echo "id 2 query $i: mode $(value "$r" 0) position ${p:-?} (x 0.0001 rev)"
   if within "$p" 970 1030; then settled=1; break; fi
@@ -114,7 +115,7 @@ done
 check "id 2 reaches 0.1 rev +- 0.003 rev in position mode" [ $settled -eq 1 ]
 check "id 2 in mode 10 (position)" within "$(value "$r" 0)" 10 10
 check "id 2 voltage 22.5 V +- 0.5 V while holding" within "$(value "$r" 13)" $((VBUS_DV - 5)) $((VBUS_DV + 5))
-r=$(ask 00008001 "$QUERY" 00000100)
+r=$(ask 00008001 "$QUERY" 100)
 check "id 1 unaffected: mode 0, |p| <= 0.005 rev" within "$(value "$r" 0)" 0 0
 check "id 1 unaffected: position" within "$(value "$r" 1)" -50 50
 
@@ -126,9 +127,9 @@ check "id 1 unaffected: position" within "$(value "$r" 1)" -50 50
 CONF_GET=40011d636f6e662067657420736572766f2e6d61785f63757272656e745f410a
 cansend vcan0 "001##1$CONF_GET"
 usleep 300000
-r1=$(ask_raw 00008001 44010030 00000100)
-r2=$(ask_raw 00008001 44010030 00000100)
-r3=$(ask_raw 00008001 44010130 00000100)
+r1=$(ask_raw 00008001 44010030 100)
+r2=$(ask_raw 00008001 44010030 100)
+r3=$(ask_raw 00008001 44010130 100)
 echo "0x44 poll, ack 0: $r1"
 echo "0x44 poll, ack 0 again: $r2"
 echo "0x44 poll, ack 1: $r3"
@@ -136,6 +137,17 @@ echo "0x44 poll, ack 1: $r3"
 check "flow poll: packet 1 carries the answer '31 CR LF'" [ "$r1" = 4301010433310d0a ]
 check "flow poll: the same ack again retransmits packet 1 unchanged" [ "$r2" = "$r1" ]
 check "flow poll: acknowledging 1 with nothing new gives packet 1 with 0 bytes" [ "$r3" = 43010100 ]
+
+# 4b. A classic CAN request (one '#': not FD) whose reply fits 8 bytes gets a classic reply, from the
+# standard id 0x100, as moteus firmware answers: a CAN 2.0 client can read it. 11 00 = read mode (int8).
+candump -L -n 1 -T 2000 "vcan0,100:7FF" >/tmp/reply &
+cd_pid=$!
+usleep 300000
+cansend vcan0 "00008001#1100"
+wait $cd_pid
+classic=$(awk '{ print $3 }' /tmp/reply)
+echo "classic query reply: $classic"
+check "a classic request gets a classic reply from standard id 0x100: 21 00 00 (mode 0)" [ "$classic" = "100#210000" ]
 
 # 5. Clear errors: an interface that does not exist, and a duplicate id.
 /bin/focrt-fw-sim --can nosuch0 --duration 1 2>/tmp/err_iface

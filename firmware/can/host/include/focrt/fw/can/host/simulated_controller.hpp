@@ -62,15 +62,18 @@ class SimulatedController {
 
   // The firmware main loop receives `frame` now; returns the reply frame when the frame asked for one.
   // Frames not addressed to this id (nor broadcast), malformed frames and classic (non-FD) frames longer
-  // than 8 bytes are simply not answered, as on the wire.
+  // than 8 bytes are simply not answered, as on the wire. The reply's format is the one moteus firmware
+  // sends: a standard id when it fits 11 bits (the reply id is source << 8 | destination, 0x100 for id 1),
+  // classic CAN when the request was classic and the reply fits 8 bytes, else CAN-FD, with bit-rate
+  // switching when the request had it.
   std::optional<focrt::can::Frame> on_frame(const focrt::can::Frame& frame) {
     last_ = node_->poll(frame.id, frame.payload());
     if (!last_.send_reply) return std::nullopt;
     focrt::can::Frame reply;
     reply.id = last_.reply_id;
-    reply.extended = frame.extended || protocol::needs_extended_frame(last_.reply_id);
-    reply.fd = true;
-    reply.brs = frame.brs;
+    reply.extended = protocol::needs_extended_frame(last_.reply_id);
+    reply.fd = frame.fd || last_.reply.size() > 8;
+    reply.brs = reply.fd && frame.brs;
     reply.len = static_cast<std::uint8_t>(last_.reply.size());
     for (std::size_t i = 0; i < last_.reply.size(); ++i) reply.data[i] = last_.reply[i];
     return reply;
