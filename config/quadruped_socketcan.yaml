@@ -19,7 +19,11 @@
 #     controller's zero (set that zero with the leg in the pose the targets below call 0 rad). The
 #     supervisor faults (safe action) outside them.
 #   - velocity/torque/current limits: the actuator's data sheet; torque_limit_Nm is at the joint (the
-#     supervisor divides by the gear for the controller's max torque).
+#     supervisor divides by the gear for the controller's max torque). Every limit must also be readable on
+#     the wire: the transport's compact (int16) registers carry at most 3.2767 rev, 8.19 rev/s and
+#     327.67 N.m at the rotor, so at 6:1 a joint reads at most 3.43 rad and 8.58 rad/s (8.0 rad/s here).
+#     focrt-can-transport refuses a deployment whose limits lie beyond that (the supervisor could not see
+#     a joint pass them); for faster joints run it with --wire float.
 #   - controller.joint: the stance targets in the same zero, and the stiffness/damping at the joint. The
 #     joint controller itself has no start-up ramp: the first command asks for the stance at once, and
 #     only the firmware's trajectory limits below (default_velocity_limit/default_accel_limit) make the
@@ -75,7 +79,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -0.6
     position_max_rad: 0.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: &actuator_firmware
@@ -94,7 +98,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -1.6
     position_max_rad: 2.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -105,7 +109,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -2.7
     position_max_rad: -0.3
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -116,7 +120,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -0.6
     position_max_rad: 0.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -127,7 +131,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -1.6
     position_max_rad: 2.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -138,7 +142,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -2.7
     position_max_rad: -0.3
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -149,7 +153,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -0.6
     position_max_rad: 0.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -160,7 +164,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -1.6
     position_max_rad: 2.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -171,7 +175,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -2.7
     position_max_rad: -0.3
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -182,7 +186,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -0.6
     position_max_rad: 0.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -193,7 +197,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -1.6
     position_max_rad: 2.6
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware
@@ -204,7 +208,7 @@ motors:
     gear_ratio: 6.0
     position_min_rad: -2.7
     position_max_rad: -0.3
-    velocity_limit_rad_s: 20.0
+    velocity_limit_rad_s: 8.0
     torque_limit_Nm: 12.0
     current_limit_A: 40.0
     firmware: *actuator_firmware

@@ -62,13 +62,14 @@ int main(int argc, char** argv) {
                   0.05, 0.9)
       .add_unsigned("--stale-after", "N", &stale_after,
                     "flag a motor stale after N missed replies in a row (default 1)", 1)
-      .add_choice("--wire", {"compact", "float"}, &wire,
-                  "register resolutions on the cyclic frames (default compact: int16)")
+      .add_choice(
+          "--wire", {"compact", "float"}, &wire,
+          "register resolutions on the cyclic frames (default compact: int16; refused when a motor's\n"
+          "                          limits need more range than int16 has at its gear ratio)")
       .add_double("--bus-wait", "S", &bus_wait_s,
                   "wait up to S seconds for focrt-motor-sim's simulated buses (default 10)", 0.0, 600.0)
       .add_verbose(&verbose);
   if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
-  const bool float_wire = wire == "float";
 
   // ---- configure
   if (auto st = focrt::rt::install_stop_signal_handlers(); !st) {
@@ -87,7 +88,16 @@ int main(int argc, char** argv) {
   }
   focrt::transport::TransportOptions opt = setup->options;
   opt.stale_after_misses = stale_after;
-  if (float_wire) opt.wire = focrt::transport::float_wire_format();
+  if (wire == "float") {
+    opt.wire = focrt::transport::float_wire_format();
+  } else if (!setup->compact_range_problem.empty()) {
+    // A reading that saturates below a limit would hide the joint passing it from the supervisor.
+    std::fprintf(stderr,
+                 "%s: %s: %s; lower that limit to what the compact (int16) registers report, or run with "
+                 "--wire float\n",
+                 kProcess, path.c_str(), setup->compact_range_problem.c_str());
+    return 2;
+  }
   const std::int64_t deadline_ns =
       static_cast<std::int64_t>(deadline_fraction * static_cast<double>(opt.period_ns));
   const std::int64_t diag_until_ns = opt.period_ns * 9 / 10;

@@ -101,12 +101,13 @@ else
   wait "$dump" 2>/dev/null
   log "queries sent $((asked_ms - killed_ms)) ms after the kill; frames seen:"
   cat /tmp/logs/query.candump
-  # candump -L: "(time) canN 100##<flags><hex data>"; the replies come from the standard ids 0x100..0xC00
-  # (source << 8 | destination fits 11 bits, so moteus firmware answers with a standard frame).
+  # candump -L: "(time) canN 100##<flags><hex data>". The replies come from ids 0x100..0xC00: as moteus
+  # firmware sends them, a standard frame while the id fits 11 bits (0x100..0x700, printed with 3 digits),
+  # an extended one from 0x800 up (printed with 8).
   modes_ok=1
   for id in 1 2 3 4 5 6 7 8 9 10 11 12; do
     bus=$(((id - 1) / 3))
-    reply_id=$(printf '%03X' $((id << 8)))
+    if [ $((id << 8)) -lt 2048 ]; then reply_id=$(printf '%03X' $((id << 8))); else reply_id=$(printf '%08X' $((id << 8))); fi
     data=$(awk -v b="can$bus" -v r="$reply_id" '$2 == b && index($3, r "##") == 1 { print substr($3, length(r) + 4) }' \
       /tmp/logs/query.candump | tail -1)
     case $data in

@@ -58,7 +58,9 @@ std::int64_t now_ns() {
   return focrt::rt::now_ns();
 }
 
-// sim_leg.yaml as shipped, except the knee (direction −1, gear 6), this test's DDS domain, the Cyclone file
+// sim_leg.yaml as shipped, except the knee (direction −1, gear 6, and its velocity limit 8 rad/s, which
+// the transport's int16 velocity register still reads at 6:1: 30 rad/s would be 28.6 rev/s at the rotor,
+// beyond its 8.19 rev/s, and the transport refuses that), this test's DDS domain, the Cyclone file
 // by absolute path, and the supervisor's heartbeat timeout widened to 50 ms as the other whole-stack
 // telemetry tests do (a shared 2-core VM stalls the controller for more than 10 ms now and then; a fault
 // would end the run, and a fault is still a failure here).
@@ -67,6 +69,7 @@ std::string deployment_for_test(std::string yaml) {
   if (knee == std::string::npos) return "";
   std::string tail = yaml.substr(knee);
   tail = stack_test::replace(tail, "direction: 1\n    gear_ratio: 1.0", "direction: -1\n    gear_ratio: 6.0");
+  tail = stack_test::replace(tail, "velocity_limit_rad_s: 30.0", "velocity_limit_rad_s: 8.0");
   yaml = yaml.substr(0, knee) + tail;
   yaml = stack_test::replace(yaml, "domain_id: 0", "domain_id: " + std::to_string(kDomain));
   yaml = stack_test::replace(yaml, "cyclonedds_config: config/cyclonedds.xml",

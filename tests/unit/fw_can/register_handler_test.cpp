@@ -173,6 +173,13 @@ TEST(FwCanRegisters, ReplyFrameFormatIsTheOneMoteusSends) {
   EXPECT_GE(reply->len, 14);
   EXPECT_TRUE(reply->fd);
   EXPECT_FALSE(reply->brs);
+
+  // Controller 8 answers from 0x800, which needs 12 bits: an extended id.
+  Controller c8(x4114_config(8));
+  reply = c8.on_frame(frame_of(0x8008, read_mode));
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->id, 0x800u);
+  EXPECT_TRUE(reply->extended);
 }
 
 TEST(FwCanRegisters, FramesForAnotherIdAreIgnored) {

@@ -18,10 +18,21 @@ namespace focrt::transport {
 struct TransportSetup {
   std::vector<TransportMotor> motors;  // in deployment order (MotorStates.motors[] follows it)
   TransportOptions options;
+  // The first motor range the compact wire format cannot carry (compact_wire_range_problem); empty when it
+  // carries them all. focrt-can-transport refuses to run compact then.
+  std::string compact_range_problem;
 };
 
+// The first range of motor `m` that the compact wire format (int16 position, velocity and torque at the
+// rotor) cannot carry, as text naming the key, the joint value, the rotor value and the int16 range; empty
+// when it carries them all. Joint limits go through the gear: a 6:1 joint at 20 rad/s turns its rotor at
+// 19.1 rev/s, beyond the int16 velocity register's 8.19 rev/s, and a reading there would saturate.
+[[nodiscard]] std::string compact_wire_range_problem(const config::MotorConfig& m);
+
 // Motors with their bus index (deployment bus order) and mapping; the period from the process table with
-// the deployment's override for focrt-can-transport.
+// the deployment's override for focrt-can-transport; the compact wire format, and whether a motor's limits
+// need more range than it has at that motor's gear ratio (the supervisor must be able to see a joint reach
+// its limits, so such a deployment does not run on the compact format).
 [[nodiscard]] rt::Result<TransportSetup> transport_setup_from(const config::Deployment& d);
 
 struct OpenedBuses {
