@@ -73,6 +73,39 @@ void sleep_until(std::int64_t t_ns) {
   }
 }
 
+// One sample as the stand-in ROS 2 readers print it:
+//   JS <sec> <nanosec> <frame_id> <n> {<name> <position> <velocity> <effort>}×n
+struct JointStateLine {
+  long long sec = 0;
+  unsigned long long nanosec = 0;
+  std::string frame_id;
+  struct Joint {
+    std::string name;
+    double position = 0, velocity = 0, effort = 0;
+  };
+  std::vector<Joint> joints;
+};
+
+// Every "JS" line of a reader's output, in order.
+std::vector<JointStateLine> joint_state_lines(const std::string& output) {
+  std::vector<JointStateLine> out;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("JS ", 0) != 0) continue;
+    std::istringstream f(line.substr(3));
+    JointStateLine js;
+    unsigned n = 0;
+    f >> js.sec >> js.nanosec >> js.frame_id >> n;
+    for (unsigned i = 0; i < n && f; ++i) {
+      JointStateLine::Joint j;
+      f >> j.name >> j.position >> j.velocity >> j.effort;
+      js.joints.push_back(j);
+    }
+    out.push_back(std::move(js));
+  }
+  return out;
+}
+
 bool wait_subscribers(const ft::Bridge& b, ft::TopicKind kind, std::uint32_t n, double timeout_s) {
   const std::int64_t end = now_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
   while (b.subscribers(kind) < n) {
@@ -156,34 +189,23 @@ TEST(TelemetryDds, IndependentRos2ReaderDecodesJointStatesAsTheDeploymentMapsThe
   }
   EXPECT_EQ(reader.wait_exit(120.0), 0);
 
-  std::istringstream lines(reader.output());
-  std::string line;
   int decoded = 0;
-  while (std::getline(lines, line)) {
-    if (line.rfind("JS ", 0) != 0) continue;
-    std::istringstream f(line.substr(3));
-    long long sec = 0;
-    unsigned long long nsec = 0;
-    std::string frame;
-    unsigned n = 0;
-    f >> sec >> nsec >> frame >> n;
-    ASSERT_EQ(n, 3u) << line;
-    EXPECT_EQ(frame, "base_link");
-    EXPECT_LT(nsec, 1'000'000'000ull);
+  for (const JointStateLine& js : joint_state_lines(reader.output())) {
+    ASSERT_EQ(js.joints.size(), 3u);
+    EXPECT_EQ(js.frame_id, "base_link");
+    EXPECT_LT(js.nanosec, 1'000'000'000ull);
     // Wall-clock stamp: within a minute of now (it is the sample time on CLOCK_REALTIME).
-    EXPECT_NEAR(static_cast<double>(sec), static_cast<double>(std::time(nullptr)), 60.0);
+    EXPECT_NEAR(static_cast<double>(js.sec), static_cast<double>(std::time(nullptr)), 60.0);
     int k = -1;
-    for (unsigned i = 0; i < n; ++i) {
-      std::string name;
-      double pos = 0, vel = 0, eff = 0;
-      f >> name >> pos >> vel >> eff;
+    for (std::size_t i = 0; i < js.joints.size(); ++i) {
+      const auto& got = js.joints[i];
       const Joint& j = joints[i];
-      ASSERT_EQ(name, j.name) << line;
+      ASSERT_EQ(got.name, j.name);
       // Recover the sample number from the hip, then check every joint against it.
-      if (i == 0) k = static_cast<int>(std::lround((pos - 1.0) / 0.01));
-      EXPECT_NEAR(pos, 0.01 * k + j.id, 1e-12) << line;
-      EXPECT_NEAR(vel, -0.5 * k + j.id, 1e-12) << line;
-      EXPECT_NEAR(eff, 0.02 * k * j.id, 1e-12) << line;
+      if (i == 0) k = static_cast<int>(std::lround((got.position - 1.0) / 0.01));
+      EXPECT_NEAR(got.position, 0.01 * k + j.id, 1e-12) << j.name;
+      EXPECT_NEAR(got.velocity, -0.5 * k + j.id, 1e-12) << j.name;
+      EXPECT_NEAR(got.effort, 0.02 * k * j.id, 1e-12) << j.name;
     }
     EXPECT_EQ(k, decoded + 1) << "samples arrive in order";
     ++decoded;
@@ -292,21 +314,14 @@ int joint_states_received_by(const char* reader_binary, int samples, double read
     sleep_until(t);
   }
   reader.wait_exit(reader_timeout_s + 30.0);
-  std::istringstream lines(reader.output());
-  std::string line;
   int decoded = 0;
-  while (std::getline(lines, line)) {
-    if (line.rfind("JS ", 0) != 0) continue;
-    std::istringstream f(line.substr(3));
-    long long sec = 0;
-    unsigned long long nsec = 0;
-    std::string frame, hip, knee;
-    unsigned n = 0;
-    double pos = 0, vel = 0, eff = 0;
-    f >> sec >> nsec >> frame >> n >> hip >> pos >> vel >> eff >> knee;
-    EXPECT_EQ(n, 2u) << line;
-    EXPECT_EQ(hip, "hip") << line;
-    EXPECT_EQ(knee, "knee") << line;
+  for (const JointStateLine& js : joint_state_lines(reader.output())) {
+    EXPECT_EQ(js.joints.size(), 2u);
+    if (js.joints.size() == 2) {
+      EXPECT_EQ(js.joints[0].name, "hip");
+      EXPECT_EQ(js.joints[1].name, "knee");
+      EXPECT_DOUBLE_EQ(js.joints[1].position, -js.joints[0].position);  // as published: +0.01 k, -0.01 k
+    }
     ++decoded;
   }
   return decoded;

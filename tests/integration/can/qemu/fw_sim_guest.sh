@@ -46,25 +46,25 @@ decode() {
     }'
 }
 
-# ask ID_HEX DATA_HEX REPLY_ID: sends one CAN-FD frame (BRS) and prints the decoded reply from REPLY_ID
-# (a standard id, e.g. 100: moteus firmware answers from an 11-bit id when source << 8 | destination fits)
-# (nothing if none comes within 2 s).
-ask() {
+# catch ID_HEX DATA_HEX REPLY_ID: sends one CAN-FD frame (BRS) and leaves in /tmp/reply the candump -L line
+# of the first frame from REPLY_ID (a standard id, e.g. 100: moteus firmware answers from an 11-bit id when
+# source << 8 | destination fits), or nothing if none comes within 2 s.
+catch() {
   candump -L -n 1 -T 2000 "vcan0,$3:7FF" >/tmp/reply &
   cd_pid=$!
   usleep 300000
   cansend vcan0 "$1##1$2"
   wait $cd_pid
+}
+# ask ID_HEX DATA_HEX REPLY_ID: catch, then print the decoded reply registers.
+ask() {
+  catch "$@"
   cat /tmp/reply >>/tmp/all_replies
   decode </tmp/reply
 }
-# ask_raw ID_HEX DATA_HEX REPLY_ID: like ask, but prints the reply's payload as lower-case hex.
+# ask_raw ID_HEX DATA_HEX REPLY_ID: catch, then print the reply's payload as lower-case hex.
 ask_raw() {
-  candump -L -n 1 -T 2000 "vcan0,$3:7FF" >/tmp/reply &
-  cd_pid=$!
-  usleep 300000
-  cansend vcan0 "$1##1$2"
-  wait $cd_pid
+  catch "$@"
   awk '{ split($3, f, "##"); print tolower(substr(f[2], 2)) }' /tmp/reply
 }
 value() { # value DECODED REG
