@@ -52,7 +52,7 @@ struct Options {
   std::vector<int> ids;  // empty: id 1
   double dt_s = 0.001;
   bool log_timing = false;
-  std::string motor = "x4114";
+  std::string motor = focrt::motor::kMotorPresets<Real>[0].name;
   double vbus_V = 24.0;
   double pwm_rate_Hz = 40000.0;  // the SIL's PWM/ISR rate (plant and servo alike)
   double time_scale = 1.0;       // realtime pace: simulated seconds per wall second
@@ -66,6 +66,16 @@ struct Options {
   double duration_s = 0.0;  // bus mode: 0 = until SIGINT/SIGTERM
 };
 
+// The preset names, as --motor takes them: "a | b | c" or "a, b, c".
+std::string preset_names(const char* separator) {
+  std::string names;
+  for (const auto& p : focrt::motor::kMotorPresets<Real>) {
+    if (!names.empty()) names += separator;
+    names += p.name;
+  }
+  return names;
+}
+
 void usage() {
   std::cerr
       << "usage: focrt-fw-sim [options] [FILE|-]\n"
@@ -73,7 +83,9 @@ void usage() {
          "       focrt-fw-sim --bus NAME | --can IFACE [--id N]... [options]\n"
          "  --id N              controller CAN id, 1..126 (default 1); bus and SocketCAN modes take\n"
          "                      several (one controller each, all on the one bus)\n"
-         "  --motor NAME        x4114 | gimbal4822 | ipm (default x4114)\n"
+         "  --motor NAME        motor preset (default "
+      << focrt::motor::kMotorPresets<Real>[0].name << "):\n                      " << preset_names(" | ")
+      << "\n"
          "  --vbus V            bus voltage (default 24)\n"
          "  --pwm-rate HZ       simulated PWM/ISR rate, 15000..60000 (default 40000): lower costs less\n"
          "                      CPU per simulated second (servo.pwm_rate_hz's range)\n"
@@ -212,13 +224,6 @@ std::optional<Options> parse_args(int argc, char** argv) {
     return std::nullopt;
   }
   return o;
-}
-
-std::optional<focrt::motor::MotorParams<Real>> preset(const std::string& name) {
-  if (name == "x4114") return focrt::motor::x4114_class<Real>();
-  if (name == "gimbal4822") return focrt::motor::gimbal_4822_class<Real>();
-  if (name == "ipm") return focrt::motor::ipm_servo_class<Real>();
-  return std::nullopt;
 }
 
 std::vector<std::uint8_t> read_flash_file(const std::string& path) {
@@ -381,16 +386,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Options& o = *opts;
-  const auto motor = preset(o.motor);
-  if (!motor) {
-    std::cerr << "focrt-fw-sim: unknown motor '" << o.motor << "' (x4114, gimbal4822, ipm)\n";
+  const focrt::motor::MotorPreset<Real>* preset = focrt::motor::find_motor_preset<Real>(o.motor.c_str());
+  if (preset == nullptr) {
+    std::cerr << "focrt-fw-sim: unknown motor '" << o.motor << "' (known: " << preset_names(", ") << ")\n";
     return 2;
   }
+  const focrt::motor::MotorParams<Real> motor = preset->make();
   // One controller per id, each with its own flash (FILE, or FILE.N for id N when there are several).
   std::vector<std::unique_ptr<Controller>> controllers;
   std::vector<std::string> flash_files;
   for (const int id : o.ids) {
-    auto cfg = host::controller_config_for<Real>(static_cast<std::uint8_t>(id), *motor,
+    auto cfg = host::controller_config_for<Real>(static_cast<std::uint8_t>(id), motor,
                                                  static_cast<Real>(o.pwm_rate_Hz));
     cfg.sil.vbus_V = static_cast<Real>(o.vbus_V);
     std::string flash_file = o.flash_file;

@@ -5,3 +5,5 @@ add_library(focrt::config ALIAS focrt_config)
 target_include_directories(focrt_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(focrt_config PUBLIC cxx_std_20)
 target_link_libraries(focrt_config PUBLIC yaml-cpp focrt::rt focrt::interfaces)
+# sim_preset accepts the names of libs/motor's preset table (header-only).
+target_link_libraries(focrt_config PUBLIC focrt::motor)

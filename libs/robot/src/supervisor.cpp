@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 
+#include "focrt/foc/motor_constants.hpp"
 #include "focrt/motor/params.hpp"
 #include "focrt/motor/presets.hpp"
 
@@ -21,12 +21,6 @@ using interfaces::SupervisorState;
 double firmware_value(const config::MotorConfig& m, const char* key, double fallback) {
   const auto it = m.firmware.values.find(key);
   return it == m.firmware.values.end() ? fallback : it->second;
-}
-
-motor::MotorParams<double> preset(const std::string& name) {
-  if (name == "gimbal_4822_class") return motor::gimbal_4822_class<double>();
-  if (name == "ipm_servo_class") return motor::ipm_servo_class<double>();
-  return motor::x4114_class<double>();
 }
 
 std::string format_value(double v) {
@@ -146,13 +140,15 @@ rt::Result<Supervisor> Supervisor::create(const config::Deployment& d, double ra
     l.velocity_limit_rad_s = m.velocity_limit_rad_s;
     l.torque_limit_Nm = m.torque_limit_Nm;
     l.current_limit_A = m.current_limit_A;
-    const motor::MotorParams<double> p = preset(m.sim_preset);
+    const motor::MotorPreset<double>* preset = motor::find_motor_preset<double>(m.sim_preset.c_str());
+    if (preset == nullptr)
+      return R::failure("supervisor: motor " + std::to_string(m.id) + ": unknown sim_preset " + m.sim_preset);
+    const motor::MotorParams<double> p = preset->make();
     // Torque constant: from the firmware's motor.Kv when the deployment sets it (conventions.md:
     // Kt_q = (√3/2)·60/(2π·KV)), otherwise from the motor class.
     const auto kv = m.firmware.values.find("motor.Kv");
-    l.kt_Nm_A = kv != m.firmware.values.end()
-                    ? std::sqrt(3.0) / 2.0 * 60.0 / (2.0 * std::numbers::pi * kv->second)
-                    : motor::kt_q_Nm_A(p);
+    l.kt_Nm_A =
+        kv != m.firmware.values.end() ? foc::torque_constant_from_kv_Nm_A(kv->second) : motor::kt_q_Nm_A(p);
     foc::ThermalConfig<double> tc;
     tc.resistance_ohm = firmware_value(m, "motor.resistance_ohm", p.resistance_ohm);
     tc.thermal_capacity_J_K = firmware_value(m, "motor.thermal_capacity_J_K", p.thermal_capacity_J_K);

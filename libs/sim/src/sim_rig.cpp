@@ -15,10 +15,9 @@ constexpr double kCoulombRegularisation_rad_s = 0.01;
 }  // namespace
 
 std::optional<motor::MotorParams<float>> preset_params(const std::string& name) {
-  if (name == "x4114_class") return motor::x4114_class<float>();
-  if (name == "gimbal_4822_class") return motor::gimbal_4822_class<float>();
-  if (name == "ipm_servo_class") return motor::ipm_servo_class<float>();
-  return std::nullopt;
+  const motor::MotorPreset<float>* p = motor::find_motor_preset<float>(name.c_str());
+  if (p == nullptr) return std::nullopt;
+  return p->make();
 }
 
 rt::Result<SimRigConfig> rig_config_from(const config::Deployment& d, int plant_substeps) {

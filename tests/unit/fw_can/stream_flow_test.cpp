@@ -65,7 +65,7 @@ TEST(FwCanStreamFlow, ConfGetIsReadBackWithFlowControlledPolls) {
     ack = a->packet;
     text += a->data;
   }
-  // x4114 preset: the servo's maximum current is the motor's continuous current.
+  // x4114_class preset: the servo's maximum current is the motor's continuous current.
   EXPECT_EQ(text, "31\r\n");
   EXPECT_EQ(c.sil().servo().config().max_current_A, 31.0f);
   EXPECT_EQ(ack, 2);  // "3" in packet 1, "1\r\n" in packet 2, then empty answers that keep 2

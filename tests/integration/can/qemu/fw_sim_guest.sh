@@ -133,7 +133,7 @@ r3=$(ask_raw 00008001 44010130 100)
 echo "0x44 poll, ack 0: $r1"
 echo "0x44 poll, ack 0 again: $r2"
 echo "0x44 poll, ack 1: $r3"
-# x4114 preset: servo.max_current_A is its continuous current, 31 A: "31\r\n" = 33 31 0d 0a.
+# x4114_class preset: servo.max_current_A is its continuous current, 31 A: "31\r\n" = 33 31 0d 0a.
 check "flow poll: packet 1 carries the answer '31 CR LF'" [ "$r1" = 4301010433310d0a ]
 check "flow poll: the same ack again retransmits packet 1 unchanged" [ "$r2" = "$r1" ]
 check "flow poll: acknowledging 1 with nothing new gives packet 1 with 0 bytes" [ "$r3" = 43010100 ]

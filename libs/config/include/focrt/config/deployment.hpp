@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "focrt/config/firmware_keys.hpp"
 #include "focrt/config/schema.hpp"
 #include "focrt/interfaces/messages.hpp"
+#include "focrt/motor/presets.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/process_table.hpp"
 #include "focrt/rt/status.hpp"
@@ -65,8 +67,12 @@ struct BusConfig {
 };
 
 // ---------------------------------------------------------------------------------------------------------
-inline constexpr std::array<std::string_view, 3> kSimPresets{"x4114_class", "gimbal_4822_class",
-                                                             "ipm_servo_class"};
+// sim_preset's choices: the names of libs/motor's preset table, the first being the default.
+inline constexpr std::array<std::string_view, motor::kMotorPresetCount> kSimPresets = [] {
+  std::array<std::string_view, motor::kMotorPresetCount> names{};
+  for (std::size_t i = 0; i < names.size(); ++i) names[i] = motor::kMotorPresets<double>[i].name;
+  return names;
+}();
 
 struct MotorConfig {
   int id = 0;
@@ -79,7 +85,7 @@ struct MotorConfig {
   double velocity_limit_rad_s = 20.0;
   double torque_limit_Nm = 1.0;
   double current_limit_A = 10.0;
-  std::string sim_preset = "x4114_class";
+  std::string sim_preset = motor::kMotorPresets<double>[0].name;
   FirmwareConfig firmware;
 
   template <class A>

@@ -12,7 +12,7 @@ namespace focrt::foc {
 
 // Kt_q = (3/2) p lambda [N m / A], the factor on amplitude-invariant i_q.
 template <typename T>
-[[nodiscard]] inline T torque_constant_Nm_A(int pole_pairs, T flux_linkage_Wb) {
+[[nodiscard]] constexpr T torque_constant_Nm_A(int pole_pairs, T flux_linkage_Wb) {
   return kThreeHalves<T> * static_cast<T>(pole_pairs) * flux_linkage_Wb;
 }
 
@@ -26,12 +26,12 @@ template <typename T>
 
 // KV = 60 / (2 pi sqrt(3) p lambda)  <=>  lambda = 60 / (2 pi sqrt(3) p KV).
 template <typename T>
-[[nodiscard]] inline T flux_linkage_from_kv(T kv_rpm_V, int pole_pairs) {
+[[nodiscard]] constexpr T flux_linkage_from_kv(T kv_rpm_V, int pole_pairs) {
   return T(60) / (kTwoPi<T> * kSqrt3<T> * static_cast<T>(pole_pairs) * kv_rpm_V);
 }
 
 template <typename T>
-[[nodiscard]] inline T kv_from_flux_linkage(T flux_linkage_Wb, int pole_pairs) {
+[[nodiscard]] constexpr T kv_from_flux_linkage(T flux_linkage_Wb, int pole_pairs) {
   return T(60) / (kTwoPi<T> * kSqrt3<T> * static_cast<T>(pole_pairs) * flux_linkage_Wb);
 }
 
@@ -43,7 +43,7 @@ template <typename T>
 
 // Kt_q from KV: (sqrt(3)/2) * 60 / (2 pi KV).
 template <typename T>
-[[nodiscard]] inline T torque_constant_from_kv_Nm_A(T kv_rpm_V) {
+[[nodiscard]] constexpr T torque_constant_from_kv_Nm_A(T kv_rpm_V) {
   return kSqrt3Over2<T> * T(60) / (kTwoPi<T> * kv_rpm_V);
 }
 

@@ -5,8 +5,7 @@
 // holds state or computes dynamics.
 #pragma once
 
-#include <cmath>
-#include <numbers>
+#include "focrt/foc/motor_constants.hpp"
 
 namespace focrt::motor {
 
@@ -39,23 +38,16 @@ struct MotorParams {
   T nominal_bus_V{};
 };
 
-// Torque constant on i_q: tau = kt_q * i_q for i_d = 0 (docs/conventions.md).
+// Torque constant on i_q: tau = kt_q * i_q for i_d = 0 (docs/conventions.md; libs/foc motor_constants.hpp).
 template <typename T>
 constexpr T kt_q_Nm_A(const MotorParams<T>& p) {
-  return T(1.5) * static_cast<T>(p.pole_pairs) * p.flux_linkage_Wb;
+  return foc::torque_constant_Nm_A(p.pole_pairs, p.flux_linkage_Wb);
 }
 
-// KV on line-line peak back-EMF: KV = 60 / (2 pi sqrt(3) p lambda).
+// KV on line-line peak back-EMF (libs/foc motor_constants.hpp).
 template <typename T>
 constexpr T kv_rpm_V(const MotorParams<T>& p) {
-  return T(60) / (T(2) * std::numbers::pi_v<T> * std::numbers::sqrt3_v<T> * static_cast<T>(p.pole_pairs) *
-                  p.flux_linkage_Wb);
-}
-
-template <typename T>
-constexpr T flux_linkage_from_kv(T kv_rpm_per_V, int pole_pairs) {
-  return T(60) / (T(2) * std::numbers::pi_v<T> * std::numbers::sqrt3_v<T> * static_cast<T>(pole_pairs) *
-                  kv_rpm_per_V);
+  return foc::kv_from_flux_linkage(p.flux_linkage_Wb, p.pole_pairs);
 }
 
 // Phase resistance at a winding temperature (linear copper model, never below 1 % of the reference value).

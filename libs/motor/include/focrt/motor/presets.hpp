@@ -2,9 +2,14 @@
 // a 4822-class gimbal/robot outrunner with 11 A continuous / 15 A peak) plus an interior-PM servo with
 // Ld != Lq for the salient code paths. These are class values derived in docs/motor-model.md from typical
 // datasheet figures (KV, line-line R and L, rotor mass and radius); they are not any one vendor's datasheet.
-// This unit only returns data.
+// kMotorPresets is the one table of their names (a deployment's sim_preset, focrt-fw-sim's --motor); this
+// unit only returns data.
 #pragma once
 
+#include <array>
+#include <cstddef>
+
+#include "focrt/foc/motor_constants.hpp"
 #include "focrt/motor/params.hpp"
 
 namespace focrt::motor {
@@ -18,7 +23,7 @@ MotorParams<T> x4114_class() {
   p.ld_H = T(30e-6);
   p.lq_H = T(30e-6);
   p.pole_pairs = 11;
-  p.flux_linkage_Wb = flux_linkage_from_kv<T>(T(340), 11);
+  p.flux_linkage_Wb = foc::flux_linkage_from_kv<T>(T(340), 11);
   p.inertia_kgm2 = T(2.7e-5);
   p.viscous_Nms_rad = T(5e-6);
   p.coulomb_Nm = T(0.003);
@@ -42,7 +47,7 @@ MotorParams<T> gimbal_4822_class() {
   p.ld_H = T(150e-6);
   p.lq_H = T(150e-6);
   p.pole_pairs = 11;
-  p.flux_linkage_Wb = flux_linkage_from_kv<T>(T(90), 11);
+  p.flux_linkage_Wb = foc::flux_linkage_from_kv<T>(T(90), 11);
   p.inertia_kgm2 = T(4.4e-5);
   p.viscous_Nms_rad = T(1e-5);
   p.coulomb_Nm = T(0.005);
@@ -78,6 +83,35 @@ MotorParams<T> ipm_servo_class() {
   p.max_speed_mech_rad_s = T(600);
   p.nominal_bus_V = T(48);
   return p;
+}
+
+// A named preset: `name` is the spelling a deployment's sim_preset and focrt-fw-sim's --motor take.
+template <typename T>
+struct MotorPreset {
+  const char* name;
+  MotorParams<T> (*make)();
+};
+
+inline constexpr std::size_t kMotorPresetCount = 3;
+
+// Every preset, the first being the default (a deployment motor's sim_preset, focrt-fw-sim's --motor).
+template <typename T = double>
+inline constexpr std::array<MotorPreset<T>, kMotorPresetCount> kMotorPresets{{
+    {"x4114_class", &x4114_class<T>},
+    {"gimbal_4822_class", &gimbal_4822_class<T>},
+    {"ipm_servo_class", &ipm_servo_class<T>},
+}};
+
+// The preset called `name` (a NUL-terminated string), nullptr if there is none.
+template <typename T = double>
+constexpr const MotorPreset<T>* find_motor_preset(const char* name) noexcept {
+  if (name == nullptr) return nullptr;
+  for (const MotorPreset<T>& p : kMotorPresets<T>) {
+    std::size_t i = 0;
+    while (p.name[i] != '\0' && p.name[i] == name[i]) ++i;
+    if (p.name[i] == '\0' && name[i] == '\0') return &p;
+  }
+  return nullptr;
 }
 
 }  // namespace focrt::motor
