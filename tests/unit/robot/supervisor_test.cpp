@@ -92,6 +92,15 @@ TEST(RobotSupervisor, DeploymentWithFirmwareKeysWaitsForConfigurationBeforeArmin
   EXPECT_EQ(s->state(), fi::SupervisorState::kArmed);
 }
 
+TEST(RobotSupervisor, UnknownSimPresetIsRefusedNamingTheMotorAndPreset) {
+  auto d = load("sim_leg.yaml");
+  d.motors[1].sim_preset = "x4114";  // focrt-fw-sim's old spelling, not a preset name
+  const auto s = fr::Supervisor::create(d, 1000.0);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("motor " + std::to_string(d.motors[1].id)), std::string::npos) << s.error();
+  EXPECT_NE(s.error().find("unknown sim_preset x4114"), std::string::npos) << s.error();
+}
+
 TEST(RobotSupervisor, FailedConfigurationLatchesSafeNamingTheMotor) {
   const auto d = load("sim_leg.yaml");
   auto s = fr::Supervisor::create(d, 1000.0);
