@@ -20,30 +20,17 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "focrt/protocol/mode.hpp"
+
 namespace focrt::interfaces {
 
 // Fixed capacity of every per-motor array: the 12-motor quadruped plus headroom.
 inline constexpr std::size_t kMaxMotors = 16;
 
-// moteus mode numbers (REFERENCE-FACTS.md); MotorStates report them, MotorCommands request a subset.
-enum class MotorMode : std::uint8_t {
-  kStopped = 0,
-  kFault = 1,
-  kEnabling = 2,
-  kCalibrating = 3,
-  kCalibrationComplete = 4,
-  kPwm = 5,
-  kVoltage = 6,
-  kVoltageFoc = 7,
-  kVoltageDq = 8,
-  kCurrent = 9,
-  kPosition = 10,
-  kPositionTimeout = 11,
-  kZeroVelocity = 12,
-  kStayWithin = 13,
-  kMeasureInductance = 14,
-  kBrake = 15,
-};
+// moteus mode numbers: the protocol's one mode enum (one byte); MotorStates report them, MotorCommands
+// request a subset.
+using MotorMode = protocol::Mode;
+static_assert(std::is_same_v<std::underlying_type_t<MotorMode>, std::uint8_t> && sizeof(MotorMode) == 1);
 
 // ---------------------------------------------------------------------------------------------------------
 // MotorStates: published once per cycle by focrt-can-transport, one entry per configured motor.

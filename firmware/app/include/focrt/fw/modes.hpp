@@ -1,22 +1,17 @@
-// Mode and fault numbers of the servo, numbered as moteus numbers them (REFERENCE-FACTS.md), so the CAN
-// register server can put them on the wire unchanged. Only the values focrt implements are listed; a value
-// must never be renumbered.
+// Mode, fault and limit numbers of the servo, numbered as moteus numbers them (REFERENCE-FACTS.md), so the
+// CAN register server can put them on the wire unchanged. The mode enum is the protocol's
+// (focrt/protocol/mode.hpp), shared with the host; the servo implements stopped, fault, voltage dq, current,
+// position, position timeout, zero velocity and brake, and ignores a command for any other mode. Only the
+// fault and limit values focrt implements are listed; a value must never be renumbered.
 #pragma once
 
 #include <cstdint>
 
+#include "focrt/protocol/mode.hpp"
+
 namespace focrt::fw {
 
-enum class Mode : std::uint8_t {
-  kStopped = 0,  // gates off (freewheel); clears a latched fault
-  kFault = 1,    // latched, gates off, until a stop command
-  kVoltageDq = 8,
-  kCurrent = 9,
-  kPosition = 10,  // also velocity mode (NaN position) and impedance (kp/kd scales, ff torque)
-  kPositionTimeout = 11,
-  kZeroVelocity = 12,
-  kBrake = 15,  // active short, only when commanded
-};
+using Mode = protocol::Mode;
 
 enum class Fault : std::uint8_t {
   kNone = 0,

@@ -203,6 +203,7 @@ class Servo {
     switch (s_.mode) {
       case Mode::kStopped:
       case Mode::kFault:
+      default:  // a mode the servo does not implement is never entered (handle_command ignores it)
         gates_off();
         break;
       case Mode::kBrake:

@@ -14,29 +14,10 @@
 
 #include "focrt/protocol/frame_parser.hpp"
 #include "focrt/protocol/frame_writer.hpp"
+#include "focrt/protocol/mode.hpp"
 #include "focrt/protocol/registers.hpp"
 
 namespace focrt::protocol {
-
-// moteus modes (register 0x000).
-enum class Mode : std::uint8_t {
-  kStopped = 0,
-  kFault = 1,
-  kEnabling = 2,
-  kCalibrating = 3,
-  kCalibrationComplete = 4,
-  kPwm = 5,
-  kVoltage = 6,
-  kVoltageFoc = 7,
-  kVoltageDq = 8,
-  kCurrent = 9,
-  kPosition = 10,
-  kPositionTimeout = 11,
-  kZeroVelocity = 12,
-  kStayWithin = 13,
-  kMeasureInductance = 14,
-  kBrake = 15,
-};
 
 enum class Resolution : std::uint8_t { kIgnore, kInt8, kInt16, kInt32, kFloat };
 

@@ -7,6 +7,7 @@
 #include "focrt/protocol/diagnostic.hpp"
 #include "focrt/protocol/frame_parser.hpp"
 #include "focrt/protocol/frame_writer.hpp"
+#include "focrt/protocol/mode.hpp"
 #include "focrt/protocol/register_server.hpp"
 #include "focrt/protocol/registers.hpp"
 #include "focrt/protocol/varuint.hpp"
