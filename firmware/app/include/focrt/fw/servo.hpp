@@ -203,7 +203,6 @@ class Servo {
     switch (s_.mode) {
       case Mode::kStopped:
       case Mode::kFault:
-      default:  // a mode the servo does not implement is never entered (handle_command ignores it)
         gates_off();
         break;
       case Mode::kBrake:
@@ -235,6 +234,8 @@ class Servo {
         run_current(T(0), torque * d.inv_kt_A_Nm, omega_e, d);
         break;
       }
+      default:  // a mode the servo does not implement is never entered (handle_command ignores it)
+        break;
     }
     publish(timing, adc, po, d);
   }
