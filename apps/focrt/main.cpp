@@ -134,7 +134,7 @@ void print_status_line(const config::Deployment& d, robot::StackProbe& probe, bo
   for (std::size_t i = 0; i < s.last_states.motor_count && i < interfaces::kMaxMotors; ++i) {
     if (s.last_states.motors[i].fault != 0) ++faults;
   }
-  const char* state = s.have_supervisor ? robot::supervisor_state_name(s.supervisor.state) : "-";
+  const char* state = s.have_supervisor ? interfaces::supervisor_state_name(s.supervisor.state) : "-";
   const char* reason = s.have_supervisor && s.supervisor.fault_reason != interfaces::FaultReason::kNone
                            ? robot::fault_reason_name(s.supervisor.fault_reason)
                            : "";
@@ -445,7 +445,7 @@ int cmd_status(std::vector<std::string> args) {
           "supervisor: %s, safe action %s, fault %s (motor %u, code %u), heartbeat age %.1f ms, %llu "
           "commands "
           "limited\n",
-          robot::supervisor_state_name(s.supervisor.state),
+          interfaces::supervisor_state_name(s.supervisor.state),
           s.supervisor.safe_action == interfaces::SafeAction::kDamp ? "damp" : "stop",
           robot::fault_reason_name(s.supervisor.fault_reason), s.supervisor.faulted_motor_id,
           s.supervisor.fault_code, static_cast<double>(s.supervisor.last_heartbeat_age_ns) * 1e-6,

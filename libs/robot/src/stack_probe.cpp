@@ -166,24 +166,6 @@ std::vector<double> StackProbe::joint_positions() const {
   return q;
 }
 
-const char* supervisor_state_name(interfaces::SupervisorState s) {
-  switch (s) {
-    case interfaces::SupervisorState::kBoot:
-      return "boot";
-    case interfaces::SupervisorState::kConfiguring:
-      return "configuring";
-    case interfaces::SupervisorState::kArmed:
-      return "armed";
-    case interfaces::SupervisorState::kRunning:
-      return "running";
-    case interfaces::SupervisorState::kFault:
-      return "fault";
-    case interfaces::SupervisorState::kSafe:
-      return "safe";
-  }
-  return "?";
-}
-
 const char* fault_reason_name(interfaces::FaultReason r) {
   switch (r) {
     case interfaces::FaultReason::kNone:

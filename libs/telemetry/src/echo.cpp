@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "focrt/interfaces/messages.hpp"
 #include "focrt/telemetry/convert.hpp"
 #include "focrt/telemetry/deployment.hpp"
 #include "focrt/telemetry/endpoint.hpp"
@@ -19,11 +20,6 @@ const char* mode_name(unsigned mode) {
                                        "voltage-dq",    "current",     "position",  "pos-timeout",
                                        "zero-velocity", "stay-within", "measure-L", "brake"};
   return mode < 16 ? kNames[mode] : "?";
-}
-
-const char* supervisor_state_name(unsigned s) {
-  static const char* const kNames[] = {"boot", "configuring", "armed", "running", "fault", "safe"};
-  return s < 6 ? kNames[s] : "?";
 }
 
 const char* fault_reason_name(unsigned r) {
@@ -82,9 +78,9 @@ void print(std::FILE* o, const focrt_msg_SupervisorStatus& s, std::int64_t) {
                "--- supervisor_status seq %" PRIu64
                "  state %s  safe action %s  fault %s (motor %u code %u)  "
                "heartbeat age %.1f us  commands limited %" PRIu64 "\n",
-               s.seq, supervisor_state_name(s.state), s.safe_action ? "damp" : "stop",
-               fault_reason_name(s.fault_reason), s.faulted_motor_id, s.fault_code,
-               static_cast<double>(s.last_heartbeat_age_ns) * 1e-3, s.commands_limited);
+               s.seq, interfaces::supervisor_state_name(static_cast<interfaces::SupervisorState>(s.state)),
+               s.safe_action ? "damp" : "stop", fault_reason_name(s.fault_reason), s.faulted_motor_id,
+               s.fault_code, static_cast<double>(s.last_heartbeat_age_ns) * 1e-3, s.commands_limited);
   if (s.setpoints_vetted != 0 || s.setpoints_rejected != 0) {
     static const char* const kFields[] = {"none", "position", "velocity", "feed-forward torque"};
     std::fprintf(o,

@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(stack.vetted),
               static_cast<unsigned long long>(stack.states_gaps));
   std::printf("  supervisor at the end: %s, fault %s (motor %u, code %u)\n",
-              fr::supervisor_state_name(stack.supervisor.state),
+              focrt::interfaces::supervisor_state_name(stack.supervisor.state),
               fr::fault_reason_name(stack.supervisor.fault_reason), stack.supervisor.faulted_motor_id,
               stack.supervisor.fault_code);
   print_latency("end-to-end (states -> vetted cmd)", stack.e2e);

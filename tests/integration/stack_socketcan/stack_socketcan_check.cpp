@@ -91,24 +91,6 @@ struct JointCheck {
   double worst_at_s = 0.0;
 };
 
-const char* state_name(fi::SupervisorState s) {
-  switch (s) {
-    case fi::SupervisorState::kBoot:
-      return "boot";
-    case fi::SupervisorState::kConfiguring:
-      return "configuring";
-    case fi::SupervisorState::kArmed:
-      return "armed";
-    case fi::SupervisorState::kRunning:
-      return "running";
-    case fi::SupervisorState::kFault:
-      return "fault";
-    case fi::SupervisorState::kSafe:
-      return "safe";
-  }
-  return "?";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -153,13 +135,13 @@ int main(int argc, char** argv) {
     if (have_sup && (sup.state == fi::SupervisorState::kFault || sup.state == fi::SupervisorState::kSafe)) {
       std::printf(
           "FOCRT-STACK-TRACK FAILED: supervisor %s before running (reason %d, motor %d, fault code %d)\n",
-          state_name(sup.state), static_cast<int>(sup.fault_reason), static_cast<int>(sup.faulted_motor_id),
-          static_cast<int>(sup.fault_code));
+          fi::supervisor_state_name(sup.state), static_cast<int>(sup.fault_reason),
+          static_cast<int>(sup.faulted_motor_id), static_cast<int>(sup.fault_code));
       return 1;
     }
     if (focrt::rt::now_ns() > wait_end) {
       std::printf("FOCRT-STACK-TRACK FAILED: supervisor not running after %.0f s (%s)\n", o.wait_s,
-                  have_sup ? state_name(sup.state) : "no SupervisorStatus");
+                  have_sup ? fi::supervisor_state_name(sup.state) : "no SupervisorStatus");
       return 1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -181,7 +163,7 @@ int main(int argc, char** argv) {
     if (have_sup && sup.state != fi::SupervisorState::kRunning && focrt::rt::now_ns() >= window_start) {
       ++supervisor_not_running;
       if (failure.empty()) {
-        failure = std::string("supervisor ") + state_name(sup.state) + " (reason " +
+        failure = std::string("supervisor ") + fi::supervisor_state_name(sup.state) + " (reason " +
                   std::to_string(static_cast<int>(sup.fault_reason)) + ", motor " +
                   std::to_string(static_cast<int>(sup.faulted_motor_id)) + ", fault code " +
                   std::to_string(static_cast<int>(sup.fault_code)) + ")";

@@ -148,6 +148,25 @@ enum class SupervisorState : std::uint8_t {
   kSafe = 5,         // safe action in force, latched until restart
 };
 
+// The state's name as focrt status, focrt echo and the tests print it; "?" for a number that is no state.
+[[nodiscard]] constexpr const char* supervisor_state_name(SupervisorState s) {
+  switch (s) {
+    case SupervisorState::kBoot:
+      return "boot";
+    case SupervisorState::kConfiguring:
+      return "configuring";
+    case SupervisorState::kArmed:
+      return "armed";
+    case SupervisorState::kRunning:
+      return "running";
+    case SupervisorState::kFault:
+      return "fault";
+    case SupervisorState::kSafe:
+      return "safe";
+  }
+  return "?";
+}
+
 enum class SafeAction : std::uint8_t { kStop = 0, kDamp = 1 };
 
 enum class FaultReason : std::uint8_t {

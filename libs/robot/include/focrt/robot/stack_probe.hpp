@@ -64,8 +64,7 @@ class StackProbe {
   std::unique_ptr<Impl> impl_;
 };
 
-// "running", "fault", ... and "heartbeat timeout", "motor fault", ...
-const char* supervisor_state_name(interfaces::SupervisorState s);
+// "motor fault", "controller heartbeat timeout", ... (the state's name is interfaces::supervisor_state_name)
 const char* fault_reason_name(interfaces::FaultReason r);
 
 }  // namespace focrt::robot
