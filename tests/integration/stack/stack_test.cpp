@@ -16,7 +16,7 @@
 #include "focrt/protocol/can_id.hpp"
 #include "focrt/protocol/client.hpp"
 #include "focrt/sim/sim_truth.hpp"
-#include "stack_fixture.hpp"
+#include "focrt/test/stack_fixture.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ipc = focrt::ipc;

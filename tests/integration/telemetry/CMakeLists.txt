@@ -37,7 +37,7 @@ add_executable(telemetry_subscriber telemetry_subscriber.cpp)
 target_link_libraries(telemetry_subscriber PRIVATE focrt::telemetry)
 
 focrt_add_gtest(NAME test_telemetry_dds LABEL integration RUN_SERIAL TIMEOUT 120
-  SOURCES test_telemetry_dds.cpp
+  SOURCES telemetry_dds_test.cpp
   LIBS focrt::telemetry focrt::test_support)
 target_compile_definitions(test_telemetry_dds PRIVATE
   FOCRT_TELEMETRY_SUBSCRIBER="$<TARGET_FILE:telemetry_subscriber>"
@@ -52,7 +52,7 @@ if(TARGET focrt-telemetry)
   add_executable(shm_motor_states_publisher shm_motor_states_publisher.cpp)
   target_link_libraries(shm_motor_states_publisher PRIVATE focrt::ipc)
   focrt_add_gtest(NAME test_telemetry_process LABEL integration RUN_SERIAL TIMEOUT 120
-    SOURCES test_telemetry_process.cpp
+    SOURCES telemetry_process_test.cpp
     LIBS focrt::ipc focrt::test_support)
   target_compile_definitions(test_telemetry_process PRIVATE
     FOCRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -65,7 +65,7 @@ endif()
 # focrt record (its own process) then focrt plot.
 if(TARGET focrt-record)
   focrt_add_gtest(NAME test_telemetry_record_plot LABEL integration RUN_SERIAL TIMEOUT 120
-    SOURCES test_telemetry_record_plot.cpp
+    SOURCES telemetry_record_plot_test.cpp
     LIBS focrt::telemetry)
   target_compile_definitions(test_telemetry_record_plot PRIVATE FOCRT_RECORD_BINARY="$<TARGET_FILE:focrt-record>")
   add_dependencies(test_telemetry_record_plot focrt-record)
@@ -75,9 +75,8 @@ endif()
 # RouDi, a DDS setpoint writer in the test, joints and SupervisorStatus read back from shared memory.
 if(TARGET focrt-telemetry AND TARGET focrt-motor-sim AND TARGET focrt-can-transport)
   focrt_add_gtest(NAME test_telemetry_setpoints LABEL integration RUN_SERIAL TIMEOUT 120
-    SOURCES test_telemetry_setpoints.cpp
-    LIBS focrt::telemetry focrt::robot focrt::ipc)
-  target_include_directories(test_telemetry_setpoints PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/stack)
+    SOURCES telemetry_setpoints_test.cpp
+    LIBS focrt::telemetry focrt::robot focrt::ipc focrt::test_support)
   target_compile_definitions(test_telemetry_setpoints PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     FOCRT_CLI="$<TARGET_FILE:focrt>" FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
   add_dependencies(test_telemetry_setpoints focrt focrt-supervisor focrt-impedance focrt-motor-sim

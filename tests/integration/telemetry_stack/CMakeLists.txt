@@ -1,4 +1,4 @@
-# Issue 6 must-shows 1 and 4 on the whole stack: focrt launch of sim_quadruped.yaml with telemetry, DDS
+# The whole stack: focrt launch of sim_quadruped.yaml with telemetry, DDS
 # subscribers in other processes, the RT processes observed over shared memory. RUN_SERIAL: one RouDi per
 # host, and the tests time 1 kHz loops.
 if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-sim)
@@ -6,8 +6,8 @@ if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-
   target_link_libraries(dds_motor_states_reader PRIVATE focrt::telemetry)
 
   focrt_add_gtest(NAME test_telemetry_stack LABEL integration RUN_SERIAL TIMEOUT 90
-    SOURCES test_telemetry_stack.cpp
-    LIBS focrt::robot focrt::ipc)
+    SOURCES telemetry_stack_test.cpp
+    LIBS focrt::robot focrt::ipc focrt::test_support)
   target_compile_definitions(test_telemetry_stack PRIVATE
     FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     FOCRT_CLI="$<TARGET_FILE:focrt>"
@@ -22,8 +22,8 @@ endif()
 # against the simulator's truth.
 if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-sim)
   focrt_add_gtest(NAME test_joint_units_stack LABEL integration RUN_SERIAL TIMEOUT 90
-    SOURCES test_joint_units_stack.cpp
-    LIBS focrt::robot focrt::ipc focrt::telemetry focrt::motor)
+    SOURCES joint_units_stack_test.cpp
+    LIBS focrt::robot focrt::ipc focrt::telemetry focrt::motor focrt::test_support)
   target_include_directories(test_joint_units_stack SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/libs/sim/include)
   target_compile_definitions(test_joint_units_stack PRIVATE
     FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

@@ -1,4 +1,4 @@
 focrt_add_gtest(NAME test_protocol LABEL unit
-  SOURCES test_varuint.cpp test_can_id.cpp test_scaling.cpp test_parser.cpp test_writer.cpp
-          test_moteus_examples.cpp test_server.cpp test_client.cpp test_stream_flow.cpp
+  SOURCES varuint_test.cpp can_id_test.cpp scaling_test.cpp parser_test.cpp writer_test.cpp
+          moteus_examples_test.cpp server_test.cpp client_test.cpp stream_flow_test.cpp
   LIBS focrt::protocol)

@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "../stack/stack_fixture.hpp"
+#include "focrt/test/stack_fixture.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/motor/presets.hpp"

@@ -24,7 +24,7 @@
 #include "focrt/telemetry/participant.hpp"
 #include "focrt/telemetry/qos.hpp"
 #include "focrt/telemetry/topics.hpp"
-#include "stack_fixture.hpp"
+#include "focrt/test/stack_fixture.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ft = focrt::telemetry;

@@ -16,7 +16,7 @@
 #include <cstring>
 #include <numeric>
 
-#include "../stack/stack_fixture.hpp"
+#include "focrt/test/stack_fixture.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/rt/latency_histogram.hpp"

@@ -1,4 +1,4 @@
-#include "test_support.hpp"
+#include "ipc_support.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
