@@ -9,7 +9,7 @@
 
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
-#include "test_support.hpp"
+#include "ipc_support.hpp"
 
 namespace focrt::ipc {
 namespace {

@@ -17,7 +17,7 @@
 #include "focrt/rt/alloc_guard.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
-#include "test_support.hpp"
+#include "ipc_support.hpp"
 
 namespace focrt::ipc {
 namespace {

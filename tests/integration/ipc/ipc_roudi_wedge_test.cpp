@@ -18,7 +18,7 @@
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
-#include "test_support.hpp"
+#include "ipc_support.hpp"
 
 namespace focrt::ipc {
 namespace {
