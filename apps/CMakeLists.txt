@@ -1,7 +1,5 @@
-# apps/: one folder per process plus the focrt tool; each folder with a CMakeLists.txt is built.
-file(GLOB app_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${app_dirs})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# apps/: one folder per process plus the focrt tool, each listed here (a missing one is a configure error).
+foreach(dir focrt focrt-can-transport focrt-demo focrt-fw-sim focrt-impedance focrt-motor-sim focrt-supervisor
+            focrt-telemetry)
+  add_subdirectory(${dir})
 endforeach()
