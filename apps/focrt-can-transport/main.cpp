@@ -4,8 +4,8 @@
 // round trip. The cycle logic is libs/transport (TransportCycle); this file is configure → activate →
 // loop → deactivate around it.
 //
-// Topics ({"focrt", robot, ...}):
-//   subscribes  MotorCommands (queue 1: the newest only), DiagnosticRequest (queue 16)
+// Topics ({"focrt", robot, ...}; declared with their queue depths in can_transport_ports.hpp):
+//   subscribes  MotorCommands (the newest only), DiagnosticRequest
 //   publishes   MotorStates (every cycle), DiagnosticReply, LoopStats.focrt-can-transport (1 Hz)
 // SIGTERM/SIGINT: one stop frame to every motor, then exit 0.
 #include <unistd.h>
@@ -16,6 +16,7 @@
 #include <cstring>
 #include <string>
 
+#include "can_transport_ports.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/diagnostic.hpp"
 #include "focrt/interfaces/messages.hpp"
@@ -37,7 +38,7 @@
 
 namespace {
 
-constexpr const char* kProcess = "focrt-can-transport";
+constexpr const char* kProcess = focrt::can_transport_ports::kProcess;
 namespace fi = focrt::interfaces;
 
 }  // namespace
@@ -117,11 +118,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
     return 1;
   }
-  auto states_pub = focrt::ipc::Publisher<fi::MotorStates>::create(d->robot);
-  auto reply_pub = focrt::ipc::Publisher<fi::DiagnosticReply>::create(d->robot, {.history_capacity = 4});
-  auto stats_pub = focrt::ipc::Publisher<fi::LoopStats>::create(d->robot, {.history_capacity = 1}, kProcess);
-  auto cmd_sub = focrt::ipc::Subscriber<fi::MotorCommands>::create(d->robot, {.queue_capacity = 1});
-  auto req_sub = focrt::ipc::Subscriber<fi::DiagnosticRequest>::create(d->robot, {.queue_capacity = 16});
+  namespace ports = focrt::can_transport_ports;
+  auto states_pub = focrt::ipc::create_publisher(d->robot, ports::kMotorStates);
+  auto reply_pub = focrt::ipc::create_publisher(d->robot, ports::kDiagnosticReply);
+  auto stats_pub = focrt::ipc::create_publisher(d->robot, ports::kLoopStats);
+  auto cmd_sub = focrt::ipc::create_subscriber(d->robot, ports::kMotorCommands);
+  auto req_sub = focrt::ipc::create_subscriber(d->robot, ports::kDiagnosticRequest);
   if (!states_pub || !reply_pub || !stats_pub || !cmd_sub || !req_sub) {
     std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kProcess);
     return 1;

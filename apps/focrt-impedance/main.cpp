@@ -1,8 +1,9 @@
 // focrt-impedance: the controller (robot::ImpedanceController): joint-space spring-damper or Cartesian
 // impedance of the two-link leg, torque or moteus position-mode output (deployment `controller:`).
-//   subscribes: MotorStates (queue 1: always the newest),
-//               JointSetpoints.vetted (queue 1, only when telemetry.setpoints_enabled: the supervisor's
-//               clamped copy of the DDS setpoints; never the raw JointSetpoints)
+// Its ports, with their queue depths, are declared in impedance_ports.hpp:
+//   subscribes: MotorStates (always the newest),
+//               JointSetpoints.vetted (only when telemetry.setpoints_enabled: the supervisor's clamped copy
+//               of the DDS setpoints; never the raw JointSetpoints)
 //   publishes:  JointCommands, ControllerHeartbeat (every cycle), LoopStats.focrt-impedance (10 Hz)
 // Lifecycle: configure → activate (SCHED_FIFO from the process table) → data-triggered loop on MotorStates
 // → SIGTERM: publish an unhealthy heartbeat and no further commands (the supervisor takes the safe action).
@@ -25,13 +26,14 @@
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
+#include "impedance_ports.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
 #endif
 
 namespace {
 
-constexpr const char* kName = "focrt-impedance";
+constexpr const char* kName = focrt::impedance_ports::kProcess;
 using namespace focrt;
 
 }  // namespace
@@ -67,12 +69,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
     return 1;
   }
-  auto states_sub = ipc::Subscriber<interfaces::MotorStates>::create(d.robot);
-  auto cmd_pub = ipc::Publisher<interfaces::JointCommands>::create(d.robot);
-  auto hb_pub = ipc::Publisher<interfaces::ControllerHeartbeat>::create(d.robot);
-  ipc::PublisherOptions latest;
-  latest.history_capacity = 1;
-  auto stats_pub = ipc::Publisher<interfaces::LoopStats>::create(d.robot, latest, kName);
+  namespace ports = impedance_ports;
+  auto states_sub = ipc::create_subscriber(d.robot, ports::kMotorStates);
+  auto cmd_pub = ipc::create_publisher(d.robot, ports::kJointCommands);
+  auto hb_pub = ipc::create_publisher(d.robot, ports::kControllerHeartbeat);
+  auto stats_pub = ipc::create_publisher(d.robot, ports::kLoopStats);
   auto waiter = ipc::Waiter::create();
   if (!states_sub || !cmd_pub || !hb_pub || !stats_pub || !waiter) {
     std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kName);
@@ -81,15 +82,14 @@ int main(int argc, char** argv) {
   // Setpoints disabled: no subscription at all. Enabled: read (not waited on) once per MotorStates cycle.
   std::optional<ipc::Subscriber<interfaces::JointSetpoints>> sp_sub;
   if (ctl.setpoints_enabled()) {
-    auto sub =
-        ipc::Subscriber<interfaces::JointSetpoints>::create(d.robot, {}, interfaces::kVettedSetpointsSuffix);
+    auto sub = ipc::create_subscriber(d.robot, ports::kVettedSetpoints);
     if (!sub) {
       std::fprintf(stderr, "%s: %s\n", kName, sub.error().c_str());
       return 1;
     }
     sp_sub.emplace(std::move(sub.value()));
   }
-  if (auto s = waiter->attach(*states_sub); !s) {
+  if (auto s = ipc::attach_if_wakes(*waiter, *states_sub, ports::kMotorStates); !s) {
     std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
     return 1;
   }

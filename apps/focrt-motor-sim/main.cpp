@@ -3,7 +3,7 @@
 // motor on its bus with the deployment's mechanical load (libs/sim SimRig), and runs them in real time in
 // lock-step 1 ms chunks (libs/sim SimRunner), serving the host's frames between PWM periods.
 //
-// Topics ({"focrt", robot, ...}):
+// Topics ({"focrt", robot, ...}; declared in motor_sim_ports.hpp):
 //   publishes  SimTruth (every chunk: true joint angles, foot position), LoopStats.focrt-motor-sim (1 Hz:
 //              wake_latency = how far behind real time each chunk started; cycle_time = compute per chunk;
 //              overruns = chunks that ended after the next release; missed_periods = ms given up by resyncs)
@@ -31,13 +31,14 @@
 #include "focrt/sim/sim_rig.hpp"
 #include "focrt/sim/sim_runner.hpp"
 #include "focrt/sim/sim_truth.hpp"
+#include "motor_sim_ports.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
 #endif
 
 namespace {
 
-constexpr const char* kProcess = "focrt-motor-sim";
+constexpr const char* kProcess = focrt::motor_sim_ports::kProcess;
 namespace fi = focrt::interfaces;
 
 }  // namespace
@@ -133,8 +134,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
       return 1;
     }
-    auto tp = focrt::ipc::Publisher<focrt::sim::SimTruth>::create(d->robot, {.history_capacity = 1});
-    auto sp = focrt::ipc::Publisher<fi::LoopStats>::create(d->robot, {.history_capacity = 1}, kProcess);
+    auto tp = focrt::ipc::create_publisher(d->robot, focrt::motor_sim_ports::kSimTruth);
+    auto sp = focrt::ipc::create_publisher(d->robot, focrt::motor_sim_ports::kLoopStats);
     if (!tp || !sp) {
       std::fprintf(stderr, "%s: cannot create the iceoryx ports\n", kProcess);
       return 1;

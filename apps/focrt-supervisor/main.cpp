@@ -1,8 +1,8 @@
 // focrt-supervisor: FOC supervision and safety, the only publisher of MotorCommands (robot::Supervisor).
-//   subscribes: MotorStates (queue 1), JointCommands (queue 1), ControllerHeartbeat (queue 1),
-//               DiagnosticReply (configuring only),
-//               JointSetpoints (queue 1; only when telemetry.setpoints_enabled: raw DDS setpoints)
-//   publishes:  MotorCommands, SupervisorStatus (every cycle, history 1), LoopStats.focrt-supervisor (10 Hz),
+// Its ports, with their queue depths, are declared in supervisor_ports.hpp:
+//   subscribes: MotorStates, JointCommands, ControllerHeartbeat, DiagnosticReply (configuring only),
+//               JointSetpoints (only when telemetry.setpoints_enabled: raw DDS setpoints)
+//   publishes:  MotorCommands, SupervisorStatus (every cycle), LoopStats.focrt-supervisor (10 Hz),
 //               DiagnosticRequest (configuring only),
 //               JointSetpoints.vetted (only when setpoints are enabled: clamped into the limits, for the
 //               controller)
@@ -34,13 +34,14 @@
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
+#include "supervisor_ports.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
 #endif
 
 namespace {
 
-constexpr const char* kName = "focrt-supervisor";
+constexpr const char* kName = focrt::supervisor_ports::kProcess;
 using namespace focrt;
 
 }  // namespace
@@ -79,18 +80,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
     return 1;
   }
-  auto states_sub = ipc::Subscriber<interfaces::MotorStates>::create(d.robot);
-  auto cmds_sub = ipc::Subscriber<interfaces::JointCommands>::create(d.robot);
-  auto hb_sub = ipc::Subscriber<interfaces::ControllerHeartbeat>::create(d.robot);
-  ipc::SubscriberOptions diag_opts;
-  diag_opts.queue_capacity = 8;
-  auto diag_sub = ipc::Subscriber<interfaces::DiagnosticReply>::create(d.robot, diag_opts);
-  auto out_pub = ipc::Publisher<interfaces::MotorCommands>::create(d.robot);
-  ipc::PublisherOptions latest;
-  latest.history_capacity = 1;
-  auto status_pub = ipc::Publisher<interfaces::SupervisorStatus>::create(d.robot, latest);
-  auto stats_pub = ipc::Publisher<interfaces::LoopStats>::create(d.robot, latest, kName);
-  auto diag_pub = ipc::Publisher<interfaces::DiagnosticRequest>::create(d.robot);
+  namespace ports = supervisor_ports;
+  auto states_sub = ipc::create_subscriber(d.robot, ports::kMotorStates);
+  auto cmds_sub = ipc::create_subscriber(d.robot, ports::kJointCommands);
+  auto hb_sub = ipc::create_subscriber(d.robot, ports::kControllerHeartbeat);
+  auto diag_sub = ipc::create_subscriber(d.robot, ports::kDiagnosticReply);
+  auto out_pub = ipc::create_publisher(d.robot, ports::kMotorCommands);
+  auto status_pub = ipc::create_publisher(d.robot, ports::kSupervisorStatus);
+  auto stats_pub = ipc::create_publisher(d.robot, ports::kLoopStats);
+  auto diag_pub = ipc::create_publisher(d.robot, ports::kDiagnosticRequest);
   auto waiter = ipc::Waiter::create();
   if (!states_sub || !cmds_sub || !hb_sub || !diag_sub || !out_pub || !status_pub || !stats_pub ||
       !diag_pub || !waiter) {
@@ -103,9 +101,8 @@ int main(int argc, char** argv) {
   std::optional<ipc::Subscriber<interfaces::JointSetpoints>> sp_sub;
   std::optional<ipc::Publisher<interfaces::JointSetpoints>> sp_pub;
   if (d.telemetry.setpoints_enabled) {
-    auto sub = ipc::Subscriber<interfaces::JointSetpoints>::create(d.robot);
-    auto pub =
-        ipc::Publisher<interfaces::JointSetpoints>::create(d.robot, {}, interfaces::kVettedSetpointsSuffix);
+    auto sub = ipc::create_subscriber(d.robot, ports::kJointSetpoints);
+    auto pub = ipc::create_publisher(d.robot, ports::kVettedSetpoints);
     if (!sub || !pub) {
       std::fprintf(stderr, "%s: cannot create the setpoint ports\n", kName);
       return 1;
@@ -113,13 +110,14 @@ int main(int argc, char** argv) {
     sp_sub.emplace(std::move(sub.value()));
     sp_pub.emplace(std::move(pub.value()));
   }
-  if (auto s = waiter->attach(*states_sub); !s) {
-    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
-    return 1;
-  }
-  if (auto s = waiter->attach(*cmds_sub); !s) {
-    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
-    return 1;
+  // The WaitSet: MotorStates and JointCommands (the ports declared to wake the loop).
+  for (const rt::Status& s : {ipc::attach_if_wakes(*waiter, *states_sub, ports::kMotorStates),
+                              ipc::attach_if_wakes(*waiter, *cmds_sub, ports::kJointCommands),
+                              ipc::attach_if_wakes(*waiter, *hb_sub, ports::kControllerHeartbeat)}) {
+    if (!s) {
+      std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
+      return 1;
+    }
   }
 
   interfaces::MotorCommands out{};

@@ -15,12 +15,12 @@
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/latency_histogram.hpp"
-#include "focrt/rt/process_table.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
 #include "focrt/telemetry/bridge.hpp"
 #include "focrt/telemetry/deployment.hpp"
 #include "focrt/telemetry/setpoints.hpp"
+#include "telemetry_ports.hpp"
 
 namespace focrt::telemetry_app {
 namespace {
@@ -28,7 +28,7 @@ namespace {
 namespace fi = focrt::interfaces;
 namespace ft = focrt::telemetry;
 
-constexpr const char* kProcess = "focrt-telemetry";
+constexpr const char* kProcess = telemetry_ports::kProcess;
 
 // While samples arrive, the rings are drained on this period (the shared-memory rate: at 1 kHz about one
 // sample per topic per drain; a ring holds 256).
@@ -80,14 +80,16 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
   // Observer rings, not iceoryx subscriptions: a reader holds nothing of the writer's, so this process can
   // die at any instruction without touching an RT process (docs/telemetry.md, "Why observer rings").
   // The latest supervisor status and loop statistics are read on attach (DDS keeps them transient-local).
-  ipc::ObserverReader<fi::MotorStates> ms(robot);
-  ipc::ObserverReader<fi::MotorCommands> mc(robot);
-  ipc::ObserverReader<fi::JointCommands> jc(robot);
-  ipc::ObserverReader<fi::SupervisorStatus> ss(robot, "", 1);
+  namespace ports = telemetry_ports;
+  auto ms = ipc::observe(robot, ports::kMotorStates);
+  auto mc = ipc::observe(robot, ports::kMotorCommands);
+  auto jc = ipc::observe(robot, ports::kJointCommands);
+  auto ss = ipc::observe(robot, ports::kSupervisorStatus);
   std::vector<ipc::ObserverReader<fi::LoopStats>> ls;
-  for (const auto& p : rt::kProcessTable) {
-    if (p.name == kProcess || p.name == "iox-roudi") continue;
-    ls.emplace_back(robot, p.name, 1);
+  const ipc::PortContext ports_here{.setpoints_enabled = d.telemetry.setpoints_enabled,
+                                    .simulated_bus = d.uses_sim_bus()};
+  for (const auto& p : ports::kLoopStats) {
+    if (ipc::port_exists(p.when, ports_here)) ls.push_back(ipc::observe(robot, p));
   }
   std::vector<ipc::RingReader*> rings{&ms.ring(), &mc.ring(), &jc.ring(), &ss.ring()};
   for (auto& r : ls) rings.push_back(&r.ring());
@@ -112,7 +114,7 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
       std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
       return 1;
     }
-    auto p = ipc::Publisher<fi::JointSetpoints>::create(robot);
+    auto p = ipc::create_publisher(robot, ports::kJointSetpoints);
     if (!p) {
       std::fprintf(stderr, "%s: %s\n", kProcess, p.error().c_str());
       return 1;
