@@ -85,8 +85,9 @@ std::string RoudiWatchdog::poll(std::int64_t now_ns) {
       std::snprintf(ms, sizeof(ms), "%.0f", static_cast<double>(now_ns - t.since_ns) * 1e-6);
       return "RouDi (pid " + std::to_string(pid_) + ") is wedged: its " + t.name +
              " thread has been blocked on a " + "mutex for " + ms +
-             " ms (a process killed while it held an iceoryx port's lock; iceoryx 2.0 " +
-             "issue 2193): no process can register, connect or be cleaned up any more";
+             " ms (a process killed while it held an iceoryx port's lock; iceoryx 2.0, " +
+             "github.com/eclipse-iceoryx/iceoryx/issues/2193): no process can register, connect or be " +
+             "cleaned up any more";
     }
   }
   return {};

@@ -1,4 +1,4 @@
-# The issue-5 stack benchmark (sim_quadruped.yaml at 1 kHz vs a bare iceoryx three-hop chain).
+# The stack benchmark (sim_quadruped.yaml at 1 kHz vs a bare iceoryx three-hop chain).
 if(TARGET focrt-motor-sim AND TARGET focrt-can-transport)
   focrt_add_bench(NAME bench_stack SOURCES bench_stack.cpp LIBS focrt::robot focrt::ipc)
   target_compile_definitions(bench_stack PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

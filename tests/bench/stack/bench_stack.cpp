@@ -1,4 +1,4 @@
-// The issue-5 stack benchmark: sim_quadruped.yaml (12 motors, 2 buses) at 1 kHz under `focrt launch`, then,
+// The stack benchmark: sim_quadruped.yaml (12 motors, 2 buses) at 1 kHz under `focrt launch`, then,
 // in the same run and on the same private RouDi, a bare iceoryx three-hop chain of the same message types
 // and sizes (MotorStates → JointCommands → MotorCommands) with the same priorities and CPUs, woken the same
 // way (a 1 kHz clock_nanosleep timer, then WaitSets; no busy polling). Both latencies are measured the same

@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   }
   if (mode == "hold" && argc == 4) {
     const double marker = std::atof(argv[3]);
-    // Hold a chunk loaned from a second port until killed: the SIGKILL case of iceoryx issue 2193.
+    // Hold a chunk loaned from a second port until killed: the SIGKILL case of
+    // github.com/eclipse-iceoryx/iceoryx/issues/2193.
     iox::popo::Publisher<MotorStates> raw(focrt::ipc::service_for<MotorStates>(robot, "held"));
     auto chunk = raw.loan();
     if (chunk.has_error()) return 3;

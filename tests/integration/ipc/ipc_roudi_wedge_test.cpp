@@ -1,4 +1,5 @@
-// RouDi after publishers die inside a publish (iceoryx 2.0.3, upstream issue 2193). A publish holds the
+// RouDi after publishers die inside a publish (iceoryx 2.0.3,
+// github.com/eclipse-iceoryx/iceoryx/issues/2193). A publish holds the
 // publisher port's shared-memory mutex, which is not robust: a SIGKILL there leaves it locked for ever.
 // These tests kill publishers that spend most of their time inside a publish, so that at least one of them
 // dies holding the lock, and check (1) that RouDi as focrt starts it (process monitoring off) keeps serving

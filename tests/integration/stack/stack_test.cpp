@@ -1,7 +1,7 @@
 // Multi-process tests of the real binaries (focrt launch, focrt-motor-sim, focrt-can-transport,
 // focrt-supervisor, focrt-impedance) on a private RouDi: the leg tracks its foot trajectory within a
 // tolerance derived here from the stiffness and the load, the RT loops allocate nothing after activation,
-// SIGTERM leaves nothing behind, and the fault reactions of issue 5 (controller, supervisor and transport
+// SIGTERM leaves nothing behind, and the fault reactions (controller, supervisor and transport
 // killed, a motor fault, SIGKILL while publishing, RouDi missing, bad deployments).
 #include <gtest/gtest.h>
 
@@ -359,7 +359,8 @@ int new_iceoryx_subscriber(const std::string& log) {
   return WIFEXITED(exits[0].wait_status) ? WEXITSTATUS(exits[0].wait_status) : -3;
 }
 
-// SIGKILL of one stack process while it publishes at 1 kHz (iceoryx issue 2193, docs/host-stack.md "Process
+// SIGKILL of one stack process while it publishes at 1 kHz (github.com/eclipse-iceoryx/iceoryx/issues/2193,
+// docs/host-stack.md "Process
 // death"). A process killed inside a publish leaves its port's shared-memory mutex locked for ever; RouDi
 // blocks on it for good when it removes the dead process (its monitoring, 1.5 s after the death) or when a
 // subscriber of that port comes or goes, and from then on nothing can register or connect. What must hold:

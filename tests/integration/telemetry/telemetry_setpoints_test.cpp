@@ -1,4 +1,4 @@
-// Setpoints end to end on the real binaries (issue 6, must-show 3): `focrt launch` of a temporary copy of
+// Setpoints end to end on the real binaries: `focrt launch` of a temporary copy of
 // sim_leg.yaml with telemetry on, a DDS setpoint writer in this test process, and the leg's joint positions
 // read back from the transport's MotorStates on a private RouDi.
 //   - input disabled (the shipped default): no DDS reader exists, nothing is published on the

@@ -28,7 +28,6 @@
 #include <string>
 #include <vector>
 
-#include "focrt/test/stack_fixture.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/motor/presets.hpp"
@@ -38,6 +37,7 @@
 #include "focrt/telemetry/participant.hpp"
 #include "focrt/telemetry/qos.hpp"
 #include "focrt/telemetry/topics.hpp"
+#include "focrt/test/stack_fixture.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ft = focrt::telemetry;

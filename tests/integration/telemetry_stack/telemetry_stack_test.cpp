@@ -1,10 +1,10 @@
-// Issue 6, must-shows 1 and 4, on the whole stack: `focrt launch` of a copy of config/sim_quadruped.yaml
+// Telemetry on the whole stack: `focrt launch` of a copy of config/sim_quadruped.yaml
 // (12 motors, 1 kHz, telemetry on, motor states bridged at full rate) on a private RouDi, with DDS
 // subscribers in other processes (dds_motor_states_reader). What the RT processes did is measured from
 // outside the telemetry path: the test's own shared-memory subscribers of MotorStates, MotorCommands and
 // every RT process's LoopStats. Nothing here reads focrt-telemetry's own counters to judge it.
 //
-// The stack fixture of tests/integration/stack is included by a relative path (Launch, TempDeployment).
+// Launch and TempDeployment come from the stack fixture, focrt/test/stack_fixture.hpp (tests/support).
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <signal.h>
@@ -16,10 +16,10 @@
 #include <cstring>
 #include <numeric>
 
-#include "focrt/test/stack_fixture.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/rt/latency_histogram.hpp"
+#include "focrt/test/stack_fixture.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ipc = focrt::ipc;
@@ -29,7 +29,7 @@ namespace {
 
 constexpr int kDomain = 58;  // not the shipped 0, nor another telemetry test's domain
 constexpr std::int64_t kPeriodNs = 1'000'000;
-constexpr std::chrono::milliseconds kWindow{4000};  // one measurement window of must-show 4
+constexpr std::chrono::milliseconds kWindow{4000};  // one window over which the RT loops are measured
 const std::vector<std::string> kRtProcesses{"focrt-can-transport", "focrt-supervisor", "focrt-impedance",
                                             "focrt-motor-sim"};
 

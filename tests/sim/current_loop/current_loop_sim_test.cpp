@@ -1,5 +1,5 @@
 // Closed-loop current control (libs/foc) on the motor plant (libs/motor) at 40 kHz with the one-period
-// computation delay of a real MCU: the must-show figures of issue 2, each against physics or the seed's
+// computation delay of a real MCU: the current loop's figures, each against physics or the seed's
 // equations computed here.
 #include <gtest/gtest.h>
 
