@@ -36,7 +36,8 @@ add_subdirectory(libs/protocol)
 add_subdirectory(firmware)
 
 if(FOCRT_HOST)
-  foreach(dir libs/can libs/ipc libs/config libs/telemetry interfaces rt libs/robot libs/transport libs/sim apps)
+  foreach(dir libs/can libs/ipc libs/config libs/cli libs/telemetry interfaces rt libs/robot libs/stack_tools
+              libs/transport libs/sim apps)
     add_subdirectory(${dir})
   endforeach()
   enable_testing()

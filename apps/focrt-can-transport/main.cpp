@@ -17,19 +17,19 @@
 #include <string>
 
 #include "can_transport_ports.hpp"
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/diagnostic.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
-#include "focrt/robot/app_options.hpp"
-#include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/periodic_loop.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
+#include "focrt/stack_tools/loop_report.hpp"
 #include "focrt/transport/cycle.hpp"
 #include "focrt/transport/setup.hpp"
 #if FOCRT_APP_ALLOC_GUARD
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   std::string wire = "compact";
   double bus_wait_s = 10.0;
   bool verbose = false;
-  focrt::robot::AppOptions cli(
+  focrt::cli::OptionParser cli(
       kProcess,
       "  Owns the deployment's CAN buses: each period sends every motor its newest vetted command and a\n"
       "  query, collects the replies until the deadline and publishes one MotorStates.");
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       .add_double("--deadline-fraction", "F", &deadline_fraction,
                   "reply deadline after the queries are sent, as a fraction of the period (default 0.6;\n"
                   "                          never later than 0.9 of the period after the release)",
-                  0.05, 0.9)
+                  focrt::cli::Range::between(0.05, 0.9))
       .add_unsigned("--stale-after", "N", &stale_after,
                     "flag a motor stale after N missed replies in a row (default 1)", 1)
       .add_choice(
@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
           "register resolutions on the cyclic frames (default compact: int16; refused when a motor's\n"
           "                          limits need more range than int16 has at its gear ratio)")
       .add_double("--bus-wait", "S", &bus_wait_s,
-                  "wait up to S seconds for focrt-motor-sim's simulated buses (default 10)", 0.0, 600.0)
+                  "wait up to S seconds for focrt-motor-sim's simulated buses (default 10)",
+                  focrt::cli::Range::between(0.0, 600.0))
       .add_verbose(&verbose);
   if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
 
@@ -203,8 +204,8 @@ int main(int argc, char** argv) {
       stats.missed_periods = lc.missed_periods;
       stats.deadline_misses = t.counters().missed_replies;
       stats.dropped_samples = cmd_sub->sequence_gaps();
-      stats.wake_latency = focrt::robot::summarize(loop.wake_latency());
-      stats.cycle_time = focrt::robot::summarize(loop.cycle_time());
+      stats.wake_latency = focrt::stack_tools::summarize(loop.wake_latency());
+      stats.cycle_time = focrt::stack_tools::summarize(loop.cycle_time());
       stats.cycle_time_buckets = loop.cycle_time().buckets();
       stats_pub->publish(stats);
       if (verbose) {
@@ -249,7 +250,7 @@ int main(int argc, char** argv) {
       static_cast<long long>(loop.wake_latency().percentile_ns(0.99) / 1000),
       static_cast<long long>(loop.cycle_time().percentile_ns(0.99) / 1000),
       static_cast<long long>(loop.cycle_time().max_ns() / 1000));
-  focrt::robot::LoopFigures fig;
+  focrt::stack_tools::LoopFigures fig;
   fig.cycles = loop.counters().cycles;
   fig.overruns = loop.counters().overruns;
   fig.missed_periods = loop.counters().missed_periods;
@@ -257,6 +258,6 @@ int main(int argc, char** argv) {
   fig.dropped_samples = cmd_sub->sequence_gaps();
   fig.realtime = report.realtime;
   fig.period_ns = opt.period_ns;
-  focrt::robot::print_exit_line(stderr, kProcess, fig, allocations);
+  focrt::stack_tools::print_exit_line(stderr, kProcess, fig, allocations);
   return 0;
 }

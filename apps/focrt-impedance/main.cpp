@@ -13,19 +13,19 @@
 #include <optional>
 #include <string>
 
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
-#include "focrt/robot/app_options.hpp"
 #include "focrt/robot/impedance.hpp"
-#include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
 #include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
+#include "focrt/stack_tools/loop_report.hpp"
 #include "impedance_ports.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
@@ -40,7 +40,7 @@ using namespace focrt;
 
 int main(int argc, char** argv) {
   std::string path;
-  robot::AppOptions cli(
+  cli::OptionParser cli(
       kName,
       "  Wakes on MotorStates and publishes JointCommands (plus a heartbeat) from the deployment's\n"
       "  controller: section (joint-space or Cartesian leg impedance, torque or position output).");
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   interfaces::MotorStates states{};
   interfaces::JointSetpoints setpoints{};
   std::uint64_t seq = 0, hb_seq = 0, stats_seq = 0;
-  robot::LoopFigures fig;
+  stack_tools::LoopFigures fig;
   fig.period_ns = period_ns;
   fig.realtime = rep.realtime;
   rt::LatencyHistogram wake;
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     fig.deadline_misses = c.deadline_misses;
     fig.dropped_samples = states_sub->sequence_gaps();
     stats_pub->publish_with([&](interfaces::LoopStats& s) {
-      robot::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
+      stack_tools::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
       s.seq = ++stats_seq;
     });
     notifier.kick_if_due(now);
@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
   fig.overruns = c.overruns;
   fig.deadline_misses = c.deadline_misses;
   fig.dropped_samples = states_sub->sequence_gaps();
-  robot::print_exit_line(stderr, kName, fig, allocations);
+  stack_tools::print_exit_line(stderr, kName, fig, allocations);
   if (ctl.setpoints_enabled()) {
     std::fprintf(stderr, "%s: setpoints applied %llu, held for age %llu joint-cycles%s\n", kName,
                  static_cast<unsigned long long>(ctl.setpoints_applied()),

@@ -1,7 +1,7 @@
 # focrt-motor-sim: the simulated motor controllers on the deployment's simulated buses (libs/sim).
 add_executable(focrt-motor-sim main.cpp)
 target_link_libraries(focrt-motor-sim PRIVATE focrt::sim focrt::ipc focrt::config focrt::rt)
-target_link_libraries(focrt-motor-sim PRIVATE focrt::robot)  # loop_report.hpp
+target_link_libraries(focrt-motor-sim PRIVATE focrt::cli focrt::stack_tools)  # options, loop_report.hpp
 focrt_app_alloc_guard(focrt-motor-sim)
 
 # motor_sim_ports.hpp: the process's topics and queue depths, for the process and the tests.

@@ -18,12 +18,11 @@
 #include <vector>
 
 #include "focrt/can/sim_bus.hpp"
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
-#include "focrt/robot/app_options.hpp"
-#include "focrt/robot/loop_report.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/process_setup.hpp"
@@ -31,6 +30,7 @@
 #include "focrt/sim/sim_rig.hpp"
 #include "focrt/sim/sim_runner.hpp"
 #include "focrt/sim/sim_truth.hpp"
+#include "focrt/stack_tools/loop_report.hpp"
 #include "motor_sim_ports.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   double pwm_rate = 0.0;
   bool no_ipc = false;
   bool verbose = false;
-  focrt::robot::AppOptions cli(
+  focrt::cli::OptionParser cli(
       kProcess,
       "  The robot's motor controllers, simulated (SIL firmware + plant per motor) on the deployment's\n"
       "  simulated buses, paced to real time. Every bus must be type: sim.");
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
       .add_unsigned("--plant-substeps", "N", &substeps_arg,
                     "RK4 substeps per PWM period in each motor plant (default 1)", 1, 64)
       .add_double("--pwm-rate", "HZ", &pwm_rate, "override simulation.pwm_rate_hz (whole periods per ms)",
-                  15000.0, 60000.0)
+                  focrt::cli::Range::between(15000.0, 60000.0))
       .add_flag("--no-ipc", &no_ipc, "do not publish SimTruth / LoopStats (runs without RouDi)")
       .add_verbose(&verbose);
   if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
@@ -218,8 +218,8 @@ int main(int argc, char** argv) {
       stats.overruns = s.late_chunks;
       stats.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
       stats.dropped_samples = s.rx_ring_overflows;
-      stats.wake_latency = focrt::robot::summarize(r.lag());
-      stats.cycle_time = focrt::robot::summarize(r.compute_time());
+      stats.wake_latency = focrt::stack_tools::summarize(r.lag());
+      stats.cycle_time = focrt::stack_tools::summarize(r.compute_time());
       stats.cycle_time_buckets = r.compute_time().buckets();
       if (stats_pub) stats_pub->publish(stats);
       if (verbose) {
@@ -261,13 +261,13 @@ int main(int argc, char** argv) {
       static_cast<long long>(r.compute_time().percentile_ns(0.99) / 1000),
       static_cast<unsigned long long>(s.frames_in), static_cast<unsigned long long>(s.replies_out),
       static_cast<unsigned long long>(s.rx_ring_overflows));
-  focrt::robot::LoopFigures fig;
+  focrt::stack_tools::LoopFigures fig;
   fig.cycles = s.chunks;
   fig.overruns = s.late_chunks;
   fig.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
   fig.dropped_samples = s.rx_ring_overflows;
   fig.realtime = report.realtime;
   fig.period_ns = stats.period_ns;
-  focrt::robot::print_exit_line(stderr, kProcess, fig, allocations);
+  focrt::stack_tools::print_exit_line(stderr, kProcess, fig, allocations);
   return 0;
 }

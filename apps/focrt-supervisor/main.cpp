@@ -20,13 +20,12 @@
 #include <optional>
 #include <string>
 
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/diagnostic.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
-#include "focrt/robot/app_options.hpp"
-#include "focrt/robot/loop_report.hpp"
 #include "focrt/robot/supervisor.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
@@ -34,6 +33,7 @@
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
+#include "focrt/stack_tools/loop_report.hpp"
 #include "supervisor_ports.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
@@ -48,7 +48,7 @@ using namespace focrt;
 
 int main(int argc, char** argv) {
   std::string path;
-  robot::AppOptions cli(
+  cli::OptionParser cli(
       kName,
       "  The only source of MotorCommands: pushes each motor's firmware keys (motors[].firmware) through\n"
       "  focrt-can-transport's diagnostic proxy and reads them back, then forwards the controller's\n"
@@ -207,7 +207,7 @@ int main(int argc, char** argv) {
 
   // ---- loop. The deadline: MotorStates missing for 20 cycles means the transport is gone.
   rt::DataTriggeredLoop loop(20 * period_ns, period_ns);
-  robot::LoopFigures fig;
+  stack_tools::LoopFigures fig;
   fig.period_ns = period_ns;
   fig.realtime = rep.realtime;
   rt::LatencyHistogram wake;  // states publish → supervisor wake
@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
     fig.deadline_misses = c.deadline_misses;
     fig.dropped_samples = states_sub->sequence_gaps();
     stats_pub->publish_with([&](interfaces::LoopStats& s) {
-      robot::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
+      stack_tools::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
       s.seq = ++stats_seq;
     });
     notifier.kick_if_due(now);
@@ -278,6 +278,6 @@ int main(int argc, char** argv) {
   fig.overruns = c.overruns;
   fig.deadline_misses = c.deadline_misses;
   fig.dropped_samples = states_sub->sequence_gaps();
-  robot::print_exit_line(stderr, kName, fig, allocations);
+  stack_tools::print_exit_line(stderr, kName, fig, allocations);
   return 0;
 }

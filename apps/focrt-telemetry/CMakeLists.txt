@@ -4,7 +4,7 @@ target_include_directories(focrt_telemetry_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(focrt_telemetry_app PUBLIC focrt::telemetry focrt::ipc focrt::config focrt::rt)
 
 add_executable(focrt-telemetry main.cpp)
-target_link_libraries(focrt-telemetry PRIVATE focrt_telemetry_app focrt::robot)  # robot: app_options
+target_link_libraries(focrt-telemetry PRIVATE focrt_telemetry_app focrt::cli)
 
 # Standalone tools; the focrt CLI (apps/focrt) calls the same run_echo / run_record / run_plot.
 add_executable(focrt-echo tools_main.cpp)

@@ -3,18 +3,18 @@
 #include <cstdlib>
 #include <string>
 
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/config/deployment.hpp"
-#include "focrt/robot/app_options.hpp"
 #include "telemetry_app.hpp"
 
 int main(int argc, char** argv) {
   focrt::telemetry_app::Options opt;
   std::string deployment;
-  focrt::robot::AppOptions cli(
+  focrt::cli::OptionParser cli(
       "focrt-telemetry",
       "  Bridges the robot's shared-memory topics to DDS (and, where the deployment enables it,\n"
       "  DDS setpoints back to focrt-supervisor). Below the RT processes' priorities.");
-  cli.accept_positional(&deployment, "DEPLOYMENT.yaml")
+  cli.positional(&deployment, "DEPLOYMENT.yaml", false)
       .add_deployment(&deployment, false)
       .add_duration(&opt.duration_s)
       .add_verbose(&opt.verbose);

@@ -6,9 +6,9 @@
 //   focrt record FILE [--duration S] [DDS options]
 //   focrt plot FILE [--out PREFIX] [--format png|svg]
 // launch validates the deployment first (nothing starts from a bad file), starts iox-roudi unless one runs,
-// then every process the deployment needs (robot::plan_stack), reports any that dies, and on SIGTERM/SIGINT
-// (or after --duration) stops them in reverse order and removes what it created (RouDi and its shared
-// memory and socket, if it started it; its default log directory when everything ended cleanly).
+// then every process the deployment needs (stack_tools::plan_stack), reports any that dies, and on
+// SIGTERM/SIGINT (or after --duration) stops them in reverse order and removes what it created (RouDi and its
+// shared memory and socket, if it started it; its default log directory when everything ended cleanly).
 // --demo adds the live status line and the summary of ./dev demo, and the exit status says whether the leg
 // tracked its trajectory. A RouDi it started that wedges or exits stops the stack: exit 4
 // (docs/host-stack.md, "Process death"). The logic lives in libs/robot (launcher, stack_probe) and
@@ -31,11 +31,11 @@
 #include "focrt/config/deployment.hpp"
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/runtime.hpp"
-#include "focrt/robot/launcher.hpp"
-#include "focrt/robot/stack_probe.hpp"
 #include "focrt/robot/tracking.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/stop_signal.hpp"
+#include "focrt/stack_tools/launcher.hpp"
+#include "focrt/stack_tools/stack_probe.hpp"
 #include "focrt/telemetry/tools.hpp"
 
 namespace {
@@ -93,7 +93,8 @@ struct ExitLine {
   std::string text;
 };
 
-std::vector<ExitLine> read_exit_lines(const std::string& log_dir, const std::vector<robot::ChildSpec>& plan) {
+std::vector<ExitLine> read_exit_lines(const std::string& log_dir,
+                                      const std::vector<stack_tools::ChildSpec>& plan) {
   std::vector<ExitLine> lines;
   for (const auto& c : plan) {
     if (c.log_path.empty()) continue;
@@ -120,8 +121,8 @@ std::string fmt_us(std::int64_t ns) {
   return b;
 }
 
-void print_status_line(const config::Deployment& d, robot::StackProbe& probe, bool tty) {
-  const robot::ProbeSummary& s = probe.summary();
+void print_status_line(const config::Deployment& d, stack_tools::StackProbe& probe, bool tty) {
+  const stack_tools::ProbeSummary& s = probe.summary();
   std::string q;
   const auto pos = probe.joint_positions();
   for (std::size_t i = 0; i < pos.size() && i < 4; ++i) {
@@ -136,7 +137,7 @@ void print_status_line(const config::Deployment& d, robot::StackProbe& probe, bo
   }
   const char* state = s.have_supervisor ? interfaces::supervisor_state_name(s.supervisor.state) : "-";
   const char* reason = s.have_supervisor && s.supervisor.fault_reason != interfaces::FaultReason::kNone
-                           ? robot::fault_reason_name(s.supervisor.fault_reason)
+                           ? stack_tools::fault_reason_name(s.supervisor.fault_reason)
                            : "";
   std::fprintf(stdout, "%s%6.0f Hz  e2e p50 %s us p99 %s us  %s  faults %u  %s %s%s", tty ? "\r\033[K" : "",
                probe.recent_rate_hz(), fmt_us(s.e2e.percentile_ns(0.5)).c_str(),
@@ -181,7 +182,7 @@ int cmd_launch(std::vector<std::string> args) {
     return 2;
   }
   const config::Deployment& d = *dep;
-  search_dirs.push_back(robot::self_directory());
+  search_dirs.push_back(stack_tools::self_directory());
   if (own_log_dir) {
     log_dir = "/tmp/focrt-" + d.robot + "-" + std::to_string(::getpid());
   }
@@ -192,12 +193,12 @@ int cmd_launch(std::vector<std::string> args) {
                  ec.message().c_str());
     return 2;
   }
-  robot::StackPlanOptions po;
+  stack_tools::StackPlanOptions po;
   po.deployment_path = fs::absolute(path).string();
   po.search_dirs = search_dirs;
   po.log_dir = log_dir;
   po.extra_args_motor_sim = sim_args;
-  auto plan = robot::plan_stack(d, po);
+  auto plan = stack_tools::plan_stack(d, po);
   if (!plan) {
     std::fprintf(stderr, "focrt launch: %s\nfocrt launch: nothing started\n", plan.error().c_str());
     if (own_log_dir) fs::remove_all(log_dir, ec);
@@ -242,10 +243,10 @@ int cmd_launch(std::vector<std::string> args) {
   // 3. The processes, in order. Observer rings left by SIGKILLed writers of an earlier run go first (a
   // restarted writer would continue them; a fresh stack starts fresh ones).
   ipc::remove_stale_observer_rings(d.robot);
-  robot::ProcessGroup group;
+  stack_tools::ProcessGroup group;
   int status = 0;
   bool failed = false;
-  for (const robot::ChildSpec& c : *plan) {
+  for (const stack_tools::ChildSpec& c : *plan) {
     if (auto s = group.start(c); !s) {
       std::fprintf(stderr, "focrt launch: cannot start %s: %s\n", c.name.c_str(), s.message().c_str());
       failed = true;
@@ -273,9 +274,9 @@ int cmd_launch(std::vector<std::string> args) {
   }
 
   // 4. Watch (from the observer rings: the probe holds no iceoryx port, so it needs no runtime).
-  std::optional<robot::StackProbe> probe;
+  std::optional<stack_tools::StackProbe> probe;
   if (!failed && demo) {
-    auto p = robot::StackProbe::create(d);
+    auto p = stack_tools::StackProbe::create(d);
     if (!p) {
       std::fprintf(stderr, "focrt launch: %s\n", p.error().c_str());
       failed = true;
@@ -335,7 +336,7 @@ int cmd_launch(std::vector<std::string> args) {
       died = true;
     }
   }
-  std::optional<robot::ProbeSummary> summary;
+  std::optional<stack_tools::ProbeSummary> summary;
   if (probe) summary = probe->summary();
   probe.reset();
   const auto exits = read_exit_lines(log_dir, *plan);
@@ -350,7 +351,7 @@ int cmd_launch(std::vector<std::string> args) {
   if (roudi_failed) status = 4;
 
   if (summary) {
-    const robot::ProbeSummary& s = *summary;
+    const stack_tools::ProbeSummary& s = *summary;
     std::uint64_t overruns = 0, cycles = 0;
     for (const auto& ls : s.loop_stats) {
       overruns += ls.overruns;
@@ -385,7 +386,7 @@ int cmd_launch(std::vector<std::string> args) {
     if (s.have_supervisor && s.supervisor.fault_reason != interfaces::FaultReason::kNone &&
         s.supervisor.fault_reason != interfaces::FaultReason::kShutdown) {
       std::printf("  supervisor fault: %s (motor %u, code %u)\n",
-                  robot::fault_reason_name(s.supervisor.fault_reason), s.supervisor.faulted_motor_id,
+                  stack_tools::fault_reason_name(s.supervisor.fault_reason), s.supervisor.faulted_motor_id,
                   s.supervisor.fault_code);
       tracked = false;
     }
@@ -421,7 +422,7 @@ int cmd_status(std::vector<std::string> args) {
     return 1;
   }
   if (auto s = rt::install_stop_signal_handlers(); !s) return 1;
-  auto p = robot::StackProbe::create(d);
+  auto p = stack_tools::StackProbe::create(d);
   if (!p) {
     std::fprintf(stderr, "focrt status: %s\n", p.error().c_str());
     return 1;
@@ -432,7 +433,7 @@ int cmd_status(std::vector<std::string> args) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     p->poll();
-    const robot::ProbeSummary& s = p->summary();
+    const stack_tools::ProbeSummary& s = p->summary();
     if (s.states == 0) {
       std::printf("robot %s: no MotorStates in 0.5 s (is the stack running?)\n", d.robot.c_str());
     } else {
@@ -447,7 +448,7 @@ int cmd_status(std::vector<std::string> args) {
           "limited\n",
           interfaces::supervisor_state_name(s.supervisor.state),
           s.supervisor.safe_action == interfaces::SafeAction::kDamp ? "damp" : "stop",
-          robot::fault_reason_name(s.supervisor.fault_reason), s.supervisor.faulted_motor_id,
+          stack_tools::fault_reason_name(s.supervisor.fault_reason), s.supervisor.faulted_motor_id,
           s.supervisor.fault_code, static_cast<double>(s.supervisor.last_heartbeat_age_ns) * 1e-6,
           static_cast<unsigned long long>(s.supervisor.commands_limited));
       const auto& sv = s.supervisor;

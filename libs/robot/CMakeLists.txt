@@ -1,23 +1,19 @@
-# libs/robot: the host-side robot logic behind focrt-impedance, focrt-supervisor and `focrt launch`:
-# two-link leg kinematics and gravity, joint-space and Cartesian impedance controllers, the supervisor's
-# state machine and command vetting, and the launcher's process supervision. Eigen fixed-size only.
+# libs/robot: the host-side robot control behind focrt-impedance and focrt-supervisor: two-link leg
+# kinematics and gravity, joint-space and Cartesian impedance controllers, the supervisor's state machine and
+# command vetting, the foot-tracking tolerance. Eigen fixed-size only. (The launcher, probe, loop reporting
+# and the command-line parser are libs/stack_tools and libs/cli.)
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(focrt_robot STATIC
-  src/app_options.cpp
   src/impedance.cpp
   src/supervisor.cpp
-  src/launcher.cpp
-  src/stack_probe.cpp
   src/tracking.cpp)
 add_library(focrt::robot ALIAS focrt_robot)
 target_include_directories(focrt_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(focrt_robot PUBLIC cxx_std_20)
-target_link_libraries(focrt_robot PUBLIC Eigen3::Eigen focrt::config focrt::interfaces focrt::rt focrt::ipc)
-# The freestanding headers it uses (thermal model, motor presets, the firmware's config defaults) without
-# their MCU compile options (-fno-rtti): iceoryx's WaitSet needs RTTI.
-foreach(lib focrt_foc focrt_motor focrt_fw_app)
-  target_include_directories(focrt_robot SYSTEM PUBLIC $<TARGET_PROPERTY:${lib},INTERFACE_INCLUDE_DIRECTORIES>)
-endforeach()
+# supervisor.hpp includes libs/foc's thermal model; impedance.cpp reads the firmware's config defaults and
+# supervisor.cpp libs/motor's presets.
+target_link_libraries(focrt_robot PUBLIC Eigen3::Eigen focrt::config focrt::interfaces focrt::rt focrt::ipc
+                      focrt::foc PRIVATE focrt::fw_app focrt::motor)
 
 # The RT apps count their loop's heap allocations after activation and report them at exit (the integration
 # tests assert zero). The counting allocator (rt/ focrt_alloc_guard) replaces malloc; packagers who do not

@@ -26,8 +26,6 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
-#include "focrt/robot/launcher.hpp"
-#include "focrt/robot/stack_probe.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
 #include "focrt/rt/latency_histogram.hpp"
@@ -35,11 +33,13 @@
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/process_table.hpp"
 #include "focrt/rt/stop_signal.hpp"
+#include "focrt/stack_tools/launcher.hpp"
+#include "focrt/stack_tools/stack_probe.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ipc = focrt::ipc;
 namespace rt = focrt::rt;
-namespace fr = focrt::robot;
+namespace fr = focrt::stack_tools;
 
 namespace {
 

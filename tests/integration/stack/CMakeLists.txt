@@ -1,7 +1,7 @@
 # Multi-process tests of the real binaries on a private RouDi (one RouDi per host: RUN_SERIAL).
 if(TARGET focrt-motor-sim AND TARGET focrt-can-transport)
   focrt_add_gtest(NAME test_stack LABEL integration RUN_SERIAL TIMEOUT 120 SOURCES stack_test.cpp
-                  LIBS focrt::robot focrt::ipc focrt::can focrt::test_support)
+                  LIBS focrt::stack_tools focrt::ipc focrt::can focrt::test_support)
   target_include_directories(test_stack SYSTEM PRIVATE $<TARGET_PROPERTY:focrt_protocol,INTERFACE_INCLUDE_DIRECTORIES>
                              ${PROJECT_SOURCE_DIR}/libs/sim/include)
   target_compile_definitions(test_stack PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

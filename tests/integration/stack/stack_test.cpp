@@ -342,7 +342,7 @@ TEST_F(StackTest, MotorReportingAFaultPutsTheSupervisorInSafeNamingMotorAndCode)
 
 // `focrt status` as a separate process (it reads the observer rings, no RouDi involved): its first lines.
 std::string focrt_status(const std::string& deployment, const std::string& log) {
-  focrt::robot::ProcessGroup g;
+  focrt::stack_tools::ProcessGroup g;
   if (!g.start({"focrt", FOCRT_CLI, {"status", "--deployment", deployment}, log, {}}).ok()) return {};
   poll_until([&] { return !g.reap().empty(); }, 10s);
   return read_file(log);
@@ -351,9 +351,9 @@ std::string focrt_status(const std::string& deployment, const std::string& log) 
 // A new process that registers with RouDi and subscribes to MotorStates (focrt_ipc_peer receive): its exit
 // status, 0 once 200 samples arrived; -1 if it did not end within 10 s (RouDi not serving).
 int new_iceoryx_subscriber(const std::string& log) {
-  focrt::robot::ProcessGroup g;
+  focrt::stack_tools::ProcessGroup g;
   if (!g.start({"peer", FOCRT_IPC_PEER, {"receive", "leg", "200"}, log, {}}).ok()) return -2;
-  std::vector<focrt::robot::ProcessGroup::Exit> exits;
+  std::vector<focrt::stack_tools::ProcessGroup::Exit> exits;
   poll_until([&] { return !(exits = g.reap()).empty(); }, 10s);
   if (exits.empty()) return -1;
   return WIFEXITED(exits[0].wait_status) ? WEXITSTATUS(exits[0].wait_status) : -3;
@@ -485,7 +485,7 @@ TEST(StackWedge, LauncherStopsTheStackAndExitsFourWhenRoudiWedges) {
   std::optional<int> launcher;
   std::chrono::steady_clock::time_point wedged_at;
   for (int i = 0; i < 12 && !launcher; ++i) {
-    focrt::robot::ProcessGroup peers;
+    focrt::stack_tools::ProcessGroup peers;
     const std::string topic = "wedge" + std::to_string(i);
     ASSERT_TRUE(peers.start({"storm", FOCRT_IPC_PEER, {"storm", topic, "4"}, logs + "/storm.log", {}}).ok());
     std::this_thread::sleep_for(300ms);
@@ -550,7 +550,7 @@ TEST(StackLifecycle, SigtermStopsEverythingAndLeavesNothingBehindAndLoopsAllocat
   for (const char* app : {"focrt-supervisor-leg", "focrt-impedance-leg"}) {
     EXPECT_NE(::stat((std::string("/tmp/") + app).c_str(), &st), 0) << app << "'s socket is still there";
   }
-  // The RT loops' allocation counts after activation (robot/loop_report.hpp exit lines), for every RT
+  // The RT loops' allocation counts after activation (stack_tools/loop_report.hpp exit lines), for every RT
   // process; motor-sim's count includes its bus receiver threads.
   for (const auto& [name, log] : rt_logs) {
     const std::regex re(name + ": exit: .*loop_allocations=(-?\\d+)");
@@ -564,7 +564,7 @@ TEST(StackLifecycle, SigtermStopsEverythingAndLeavesNothingBehindAndLoopsAllocat
 TEST(StackLifecycle, RoudiNotRunningGivesAClearErrorWithinSeconds) {
   ASSERT_TRUE(wait_no_roudi());
   const std::string logs = make_log_dir();
-  focrt::robot::ProcessGroup g;
+  focrt::stack_tools::ProcessGroup g;
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(g.start({"focrt-supervisor",
                        FOCRT_APPS_DIR "/focrt-supervisor/focrt-supervisor",
@@ -572,7 +572,7 @@ TEST(StackLifecycle, RoudiNotRunningGivesAClearErrorWithinSeconds) {
                        logs + "/sup.log",
                        {}})
                   .ok());
-  std::vector<focrt::robot::ProcessGroup::Exit> exits;
+  std::vector<focrt::stack_tools::ProcessGroup::Exit> exits;
   poll_until([&] { return !(exits = g.reap()).empty(); }, 10s);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(exits.size(), 1u);

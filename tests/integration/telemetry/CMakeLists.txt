@@ -76,7 +76,7 @@ endif()
 if(TARGET focrt-telemetry AND TARGET focrt-motor-sim AND TARGET focrt-can-transport)
   focrt_add_gtest(NAME test_telemetry_setpoints LABEL integration RUN_SERIAL TIMEOUT 120
     SOURCES telemetry_setpoints_test.cpp
-    LIBS focrt::telemetry focrt::robot focrt::ipc focrt::test_support)
+    LIBS focrt::telemetry focrt::stack_tools focrt::ipc focrt::test_support)
   target_compile_definitions(test_telemetry_setpoints PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     FOCRT_CLI="$<TARGET_FILE:focrt>" FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
   add_dependencies(test_telemetry_setpoints focrt focrt-supervisor focrt-impedance focrt-motor-sim

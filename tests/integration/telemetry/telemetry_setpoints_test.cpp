@@ -365,7 +365,7 @@ TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpointAndTheRtLoopsAllocat
   EXPECT_GT(st.setpoints_vetted, 50u);
   EXPECT_EQ(st.setpoints_clamped, 0u);
   // The RT processes' setpoint paths (take, vet, republish, control) ran without allocating: their exit
-  // lines (robot/loop_report.hpp) after a clean stop.
+  // lines (stack_tools/loop_report.hpp) after a clean stop.
   const auto stopped = launch_->stop();
   ASSERT_TRUE(stopped.has_value());
   for (const char* p : {"focrt-supervisor", "focrt-impedance"}) {

@@ -258,7 +258,7 @@ class Cli {
   Cli(const std::string& name, std::vector<std::string> args, const std::string& dir) : name_(name) {
     out_ = dir + "/" + name + ".out";
     start_ns_ = now_ns();
-    ok_ = group_.start(focrt::robot::ChildSpec{name, FOCRT_CLI, std::move(args), out_, {}}).ok();
+    ok_ = group_.start(focrt::stack_tools::ChildSpec{name, FOCRT_CLI, std::move(args), out_, {}}).ok();
   }
   bool ok() const { return ok_; }
   // Reaps the child if it ended; true once it has (its exit status in status()).
@@ -277,7 +277,7 @@ class Cli {
 
  private:
   std::string name_, out_;
-  focrt::robot::ProcessGroup group_;
+  focrt::stack_tools::ProcessGroup group_;
   bool ok_ = false;
   std::int64_t start_ns_ = 0, end_ns_ = 0;
   int status_ = -1;

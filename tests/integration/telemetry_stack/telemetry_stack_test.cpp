@@ -59,7 +59,7 @@ class Helper {
  public:
   Helper(const std::string& name, std::vector<std::string> args, const std::string& log_dir)
       : name_(name), out_(log_dir + "/" + name + ".out") {
-    ok_ = group_.start(focrt::robot::ChildSpec{name, DDS_READER, std::move(args), out_, {}}).ok();
+    ok_ = group_.start(focrt::stack_tools::ChildSpec{name, DDS_READER, std::move(args), out_, {}}).ok();
   }
   bool ok() const { return ok_; }
   pid_t pid() const { return group_.pid_of(name_); }
@@ -71,7 +71,7 @@ class Helper {
 
  private:
   std::string name_, out_;
-  focrt::robot::ProcessGroup group_;
+  focrt::stack_tools::ProcessGroup group_;
   bool ok_ = false;
 };
 
@@ -787,7 +787,7 @@ TEST_F(TelemetryStack, ManyObserversKilledOneByOneCostTheRtLoopsNoOverrunsAndNoL
         ASSERT_TRUE(obs.ok());
         launch_running();
         constexpr int kExtra = 3;
-        focrt::robot::ProcessGroup extra;
+        focrt::stack_tools::ProcessGroup extra;
         std::vector<std::string> names;
         for (int i = 0; i < kExtra; ++i) {
           const std::string n = std::to_string(i);

@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "focrt/ipc/runtime.hpp"
-#include "focrt/robot/launcher.hpp"
 #include "focrt/rt/clock.hpp"
+#include "focrt/stack_tools/launcher.hpp"
 
 namespace stack_test {
 
@@ -132,7 +132,7 @@ class Launch {
                                   "--bin-dir",      FOCRT_APPS_DIR "/focrt",
                                   "--roudi-config", FOCRT_CONFIG_DIR "/roudi.toml"};
     args.insert(args.end(), extra.begin(), extra.end());
-    auto s = group_.start(focrt::robot::ChildSpec{"focrt", FOCRT_CLI, args, stderr_path_, {}});
+    auto s = group_.start(focrt::stack_tools::ChildSpec{"focrt", FOCRT_CLI, args, stderr_path_, {}});
     started_ = s.ok();
   }
   ~Launch() { stop(); }
@@ -179,7 +179,7 @@ class Launch {
   }
 
  private:
-  focrt::robot::ProcessGroup group_;
+  focrt::stack_tools::ProcessGroup group_;
   std::string log_dir_, stderr_path_;
   bool started_ = false;
 };

@@ -1,4 +1,4 @@
-#include "focrt/robot/stack_probe.hpp"
+#include "focrt/stack_tools/stack_probe.hpp"
 
 #include <cmath>
 #include <optional>
@@ -9,7 +9,7 @@
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/process_table.hpp"
 
-namespace focrt::robot {
+namespace focrt::stack_tools {
 
 namespace {
 constexpr std::size_t kRing = 4096;
@@ -35,7 +35,7 @@ struct StackProbe::Impl {
   std::uint64_t prev_poll_states = 0;
   std::int64_t prev_poll_ns = 0;
   double recent_rate = 0.0;
-  LegModel leg;
+  robot::LegModel leg;
   bool cartesian = false;
 };
 
@@ -47,7 +47,7 @@ rt::Result<StackProbe> StackProbe::create(const config::Deployment& d) {
     impl->loop_stats.emplace_back(d.robot, p.name, 1);
   }
   impl->cartesian = d.controller.type == config::ControllerType::kCartesian && d.motors.size() == 2;
-  impl->leg = controller_leg_model(d);
+  impl->leg = robot::controller_leg_model(d);
   impl->ring_seq.fill(~0ull);
   return StackProbe(std::move(impl));
 }
@@ -83,8 +83,8 @@ void StackProbe::poll() {
     }
     if (p.cartesian && p.running_seen &&
         ms.sample_time_ns - p.running_since_sample_ns >
-            static_cast<std::int64_t>((kStartupMoveS + kTrackingSettleS) * 1e9)) {
-      Vec2 q;
+            static_cast<std::int64_t>((robot::kStartupMoveS + kTrackingSettleS) * 1e9)) {
+      robot::Vec2 q;
       bool ok = true;
       for (std::size_t i = 0; i < 2; ++i) {
         const interfaces::MotorState* s = nullptr;
@@ -98,9 +98,9 @@ void StackProbe::poll() {
         q(static_cast<Eigen::Index>(i)) = s->position_rad;  // MotorStates are in joint units
       }
       if (ok) {
-        const FootReference ref = foot_reference(p.d.controller.cartesian.trajectory,
+        const robot::FootReference ref = robot::foot_reference(p.d.controller.cartesian.trajectory,
                                                  static_cast<double>(ms.sample_time_ns) * 1e-9);
-        const double e = (leg_foot_position(p.leg, q) - ref.position_m).norm();
+        const double e = (robot::leg_foot_position(p.leg, q) - ref.position_m).norm();
         ++p.sum.tracking_samples;
         p.sq_sum += e * e;
         p.sum.tracking_max_m = std::max(p.sum.tracking_max_m, e);
@@ -188,4 +188,4 @@ const char* fault_reason_name(interfaces::FaultReason r) {
   return "?";
 }
 
-}  // namespace focrt::robot
+}  // namespace focrt::stack_tools

@@ -1,4 +1,4 @@
-#include "focrt/robot/launcher.hpp"
+#include "focrt/stack_tools/launcher.hpp"
 
 #include "focrt/rt/loop_watchdog.hpp"
 
@@ -17,7 +17,7 @@
 #include <sstream>
 #include <thread>
 
-namespace focrt::robot {
+namespace focrt::stack_tools {
 namespace {
 
 bool executable_file(const std::string& path) {
@@ -229,4 +229,4 @@ double process_cpu_seconds(pid_t pid) {
   return hz > 0 ? static_cast<double>(utime + stime) / static_cast<double>(hz) : -1.0;
 }
 
-}  // namespace focrt::robot
+}  // namespace focrt::stack_tools

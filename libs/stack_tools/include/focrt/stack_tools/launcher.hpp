@@ -16,7 +16,7 @@
 #include "focrt/config/deployment.hpp"
 #include "focrt/rt/status.hpp"
 
-namespace focrt::robot {
+namespace focrt::stack_tools {
 
 struct ChildSpec {
   std::string name;        // focrt-can-transport, ...
@@ -81,4 +81,4 @@ class ProcessGroup {
 // CPU time (user + system) a process has used, from /proc/<pid>/stat, in seconds; negative if unreadable.
 double process_cpu_seconds(pid_t pid);
 
-}  // namespace focrt::robot
+}  // namespace focrt::stack_tools

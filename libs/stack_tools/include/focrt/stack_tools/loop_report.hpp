@@ -18,7 +18,7 @@
 #include "focrt/rt/latency_histogram.hpp"
 #include "focrt/rt/loop_stats.hpp"
 
-namespace focrt::robot {
+namespace focrt::stack_tools {
 
 struct LoopFigures {
   std::uint64_t cycles = 0;
@@ -66,4 +66,4 @@ inline void print_exit_line(std::FILE* f, std::string_view process, const LoopFi
   std::fflush(f);
 }
 
-}  // namespace focrt::robot
+}  // namespace focrt::stack_tools

@@ -10,21 +10,31 @@
 #include <fstream>
 #include <thread>
 
-#include "focrt/robot/launcher.hpp"
-#include "test_util.hpp"
+#include "focrt/config/deployment.hpp"
+#include "focrt/stack_tools/launcher.hpp"
 
-namespace fr = focrt::robot;
+namespace fr = focrt::stack_tools;
 
-TEST(RobotLauncher, SimulatedLegNeedsMotorSimAndTelemetryInStartOrder) {
-  const auto d = robot_test::load("sim_leg.yaml");
+namespace {
+
+focrt::config::Deployment load(const std::string& name) {
+  auto d = focrt::config::load_deployment(std::string(FOCRT_CONFIG_DIR) + "/" + name);
+  EXPECT_TRUE(d.ok()) << d.error();
+  return d.ok() ? *d : focrt::config::Deployment{};
+}
+
+}  // namespace
+
+TEST(Launcher, SimulatedLegNeedsMotorSimAndTelemetryInStartOrder) {
+  const auto d = load("sim_leg.yaml");
   const auto names = fr::stack_process_names(d);
   const std::vector<std::string> expected{"focrt-motor-sim", "focrt-can-transport", "focrt-supervisor",
                                           "focrt-impedance", "focrt-telemetry"};
   EXPECT_EQ(names, expected);
 }
 
-TEST(RobotLauncher, MissingExecutablesAreNamed) {
-  const auto d = robot_test::load("sim_single_motor.yaml");
+TEST(Launcher, MissingExecutablesAreNamed) {
+  const auto d = load("sim_single_motor.yaml");
   fr::StackPlanOptions o;
   o.search_dirs = {"/nonexistent"};
   const auto saved = std::string(std::getenv("PATH") ? std::getenv("PATH") : "");
@@ -35,7 +45,7 @@ TEST(RobotLauncher, MissingExecutablesAreNamed) {
   EXPECT_NE(plan.error().find("focrt-supervisor"), std::string::npos);
 }
 
-TEST(RobotLauncher, ReportsAChildThatExits) {
+TEST(Launcher, ReportsAChildThatExits) {
   fr::ProcessGroup g;
   ASSERT_TRUE(g.start(fr::ChildSpec{"false", "/bin/false", {}, "", {}}).ok());
   std::vector<fr::ProcessGroup::Exit> exits;
@@ -49,7 +59,7 @@ TEST(RobotLauncher, ReportsAChildThatExits) {
   EXPECT_NE(exits[0].describe().find("exited with status 1"), std::string::npos);
 }
 
-TEST(RobotLauncher, StopsInReverseOrderAndKillsAChildThatIgnoresSigterm) {
+TEST(Launcher, StopsInReverseOrderAndKillsAChildThatIgnoresSigterm) {
   fr::ProcessGroup g;
   const std::string log = "/tmp/focrt-launcher-test-" + std::to_string(::getpid()) + ".log";
   ASSERT_TRUE(g.start(fr::ChildSpec{"first",
@@ -84,7 +94,7 @@ TEST(RobotLauncher, StopsInReverseOrderAndKillsAChildThatIgnoresSigterm) {
   std::remove(log.c_str());
 }
 
-TEST(RobotLauncher, ChildLogGetsItsOutput) {
+TEST(Launcher, ChildLogGetsItsOutput) {
   fr::ProcessGroup g;
   const std::string log = "/tmp/focrt-launcher-log-" + std::to_string(::getpid()) + ".log";
   ASSERT_TRUE(g.start(fr::ChildSpec{"echo", "/bin/sh", {"-c", "echo hello; echo err >&2"}, log, {}}).ok());
@@ -100,7 +110,7 @@ TEST(RobotLauncher, ChildLogGetsItsOutput) {
   std::remove(log.c_str());
 }
 
-TEST(RobotLauncher, CpuTimeOfABusyChildGrows) {
+TEST(Launcher, CpuTimeOfABusyChildGrows) {
   fr::ProcessGroup g;
   ASSERT_TRUE(g.start(fr::ChildSpec{"busy", "/bin/sh", {"-c", "while :; do :; done"}, "", {}}).ok());
   const pid_t pid = g.pid_of("busy");

@@ -25,7 +25,7 @@
 #include "focrt/rt/latency_histogram.hpp"
 #include "focrt/rt/status.hpp"
 
-namespace focrt::robot {
+namespace focrt::stack_tools {
 
 inline constexpr double kTrackingSettleS = 1.0;
 
@@ -67,4 +67,4 @@ class StackProbe {
 // "motor fault", "controller heartbeat timeout", ... (the state's name is interfaces::supervisor_state_name)
 const char* fault_reason_name(interfaces::FaultReason r);
 
-}  // namespace focrt::robot
+}  // namespace focrt::stack_tools
