@@ -5,17 +5,10 @@
 #include <numbers>
 #include <string>
 
-#include "focrt/fw/config.hpp"
-
 namespace focrt::robot {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-double firmware_value(const config::MotorConfig& m, const char* key, double fallback) {
-  const auto it = m.firmware.values.find(key);
-  return it == m.firmware.values.end() ? fallback : it->second;
-}
 
 double clamp_abs(double v, double limit) {
   return std::clamp(v, -limit, limit);
@@ -88,7 +81,6 @@ rt::Result<ImpedanceController> ImpedanceController::create(const config::Deploy
   if (c.type_ == config::ControllerType::kCartesian && d.motors.size() != 2) {
     return R::failure(d.source_file + ": controller.type: cartesian needs exactly two motors (hip, knee)");
   }
-  const fw::ServoConfig<double> fw_defaults{};
   for (const auto& t : d.controller.joint.targets) {
     bool found = false;
     for (const auto& m : d.motors) found = found || m.joint == t.joint;
@@ -126,10 +118,11 @@ rt::Result<ImpedanceController> ImpedanceController::create(const config::Deploy
     for (const auto& t : d.controller.joint.targets) {
       if (t.joint == m.joint) j.target = t;
     }
+    // The firmware's position gains as the deployment sets them (the firmware's defaults otherwise).
     // servo.pid_position.kp is N·m per motor revolution: per radian at the motor it is kp/2π, and a motor
     // stiffness k appears at the joint as gear²·k.
-    const double kp_rev = firmware_value(m, "servo.pid_position.kp", fw_defaults.pid_position_kp_Nm_rev);
-    const double kd_rev = firmware_value(m, "servo.pid_position.kd", fw_defaults.pid_position_kd_Nm_s_rev);
+    const double kp_rev = m.firmware.values.pid_position_kp_Nm_rev;
+    const double kd_rev = m.firmware.values.pid_position_kd_Nm_s_rev;
     const double g2 = m.gear_ratio * m.gear_ratio;
     j.kp_fw_joint_Nm_rad = g2 * kp_rev / kTwoPi;
     j.kd_fw_joint_Nms_rad = g2 * kd_rev / kTwoPi;

@@ -7,8 +7,6 @@
 #include <limits>
 
 #include "focrt/foc/motor_constants.hpp"
-#include "focrt/motor/params.hpp"
-#include "focrt/motor/presets.hpp"
 
 namespace focrt::robot {
 namespace {
@@ -17,11 +15,6 @@ using interfaces::FaultReason;
 using interfaces::JointCommandMode;
 using interfaces::MotorMode;
 using interfaces::SupervisorState;
-
-double firmware_value(const config::MotorConfig& m, const char* key, double fallback) {
-  const auto it = m.firmware.values.find(key);
-  return it == m.firmware.values.end() ? fallback : it->second;
-}
 
 std::string format_value(double v) {
   // Shortest text that reads back to the same double; the firmware parses it into its float.
@@ -46,8 +39,8 @@ bool firmware_value_matches(double pushed, double read_back) {
 
 ConfigPusher::ConfigPusher(const config::Deployment& d, const Options& options) : options_(options) {
   for (const config::MotorConfig& m : d.motors) {
-    for (const auto& [key, value] : m.firmware.values) {
-      items_.push_back(Item{static_cast<std::uint8_t>(m.id), key, value});
+    for (const config::FirmwareSetting& s : m.firmware.settings()) {
+      items_.push_back(Item{static_cast<std::uint8_t>(m.id), std::string(s.key->key), s.value});
     }
   }
 }
@@ -127,7 +120,7 @@ rt::Result<Supervisor> Supervisor::create(const config::Deployment& d, double ra
   s.count_ = d.motors.size();
   for (std::size_t i = 0; i < d.motors.size(); ++i) {
     const config::MotorConfig& m = d.motors[i];
-    if (!m.firmware.values.empty()) s.needs_config_ = true;
+    if (!m.firmware.empty()) s.needs_config_ = true;
     Motor& mo = s.motors_[i];
     MotorLimits& l = mo.limits;
     l.id = static_cast<std::uint8_t>(m.id);
@@ -140,20 +133,16 @@ rt::Result<Supervisor> Supervisor::create(const config::Deployment& d, double ra
     l.velocity_limit_rad_s = m.velocity_limit_rad_s;
     l.torque_limit_Nm = m.torque_limit_Nm;
     l.current_limit_A = m.current_limit_A;
-    const motor::MotorPreset<double>* preset = motor::find_motor_preset<double>(m.sim_preset.c_str());
-    if (preset == nullptr)
-      return R::failure("supervisor: motor " + std::to_string(m.id) + ": unknown sim_preset " + m.sim_preset);
-    const motor::MotorParams<double> p = preset->make();
-    // Torque constant: from the firmware's motor.Kv when the deployment sets it (conventions.md:
-    // Kt_q = (√3/2)·60/(2π·KV)), otherwise from the motor class.
-    const auto kv = m.firmware.values.find("motor.Kv");
-    l.kt_Nm_A =
-        kv != m.firmware.values.end() ? foc::torque_constant_from_kv_Nm_A(kv->second) : motor::kt_q_Nm_A(p);
+    // Torque constant and thermal model from the motor's firmware settings (the firmware's defaults where
+    // the deployment sets nothing): the constants the controller itself runs with. Kt_q from motor.Kv
+    // (conventions.md: Kt_q = (√3/2)·60/(2π·KV)).
+    const config::FirmwareSettings& fw = m.firmware.values;
+    l.kt_Nm_A = foc::torque_constant_from_kv_Nm_A(fw.motor_kv_rpm_V);
     foc::ThermalConfig<double> tc;
-    tc.resistance_ohm = firmware_value(m, "motor.resistance_ohm", p.resistance_ohm);
-    tc.thermal_capacity_J_K = firmware_value(m, "motor.thermal_capacity_J_K", p.thermal_capacity_J_K);
-    tc.thermal_resistance_K_W = firmware_value(m, "motor.thermal_resistance_K_W", p.thermal_resistance_K_W);
-    tc.ambient_C = firmware_value(m, "motor.ambient_C", p.ambient_C);
+    tc.resistance_ohm = fw.motor_resistance_ohm;
+    tc.thermal_capacity_J_K = fw.motor_thermal_capacity_J_K;
+    tc.thermal_resistance_K_W = fw.motor_thermal_resistance_K_W;
+    tc.ambient_C = fw.motor_ambient_C;
     tc.derate_temperature_C = c.max_winding_temp_C - kThermalDerateBandC;
     tc.fault_temperature_C = c.max_winding_temp_C;
     tc.ts_s = 1.0 / rate_hz;

@@ -163,12 +163,41 @@ TEST(Deployment, FirmwareValueOutsideTheFirmwareRangeIsAnError) {
                            ": motors[1].firmware.servo.pwm_rate_hz: 100000 Hz is outside 15000 .. 60000 Hz");
 }
 
-TEST(Deployment, FirmwareValuesAreKeptByKey) {
-  const std::string text = kGood + "    firmware:\n      servo.pid_dq.kp: 0.5\n      motor.invert: true\n";
+TEST(Deployment, FirmwareValuesAreTypedFieldsAndKeptInFileOrder) {
+  const std::string text = kGood + "    firmware:\n      servo.pid_dq.kp: 0.5\n      motor.invert: true\n" +
+                           "      encoder.cpr: 4096\n      servo.max_current_A: 12.5\n";
   const auto d = load_deployment_from_string(text, "x.yaml");
   ASSERT_TRUE(d.ok()) << d.error();
-  EXPECT_EQ(d->motors[1].firmware.values.at("servo.pid_dq.kp"), 0.5);
-  EXPECT_EQ(d->motors[1].firmware.values.at("motor.invert"), 1.0);
+  const FirmwareConfig& fw = d->motors[1].firmware;
+  EXPECT_EQ(fw.values.pid_dq_kp_V_A, 0.5);
+  EXPECT_TRUE(fw.values.motor_invert);
+  EXPECT_EQ(fw.values.encoder_cpr, 4096u);
+  EXPECT_EQ(fw.values.max_current_A, 12.5);
+  // What is not set keeps the firmware's default (fw/config.hpp: servo.pid_position.kp 10).
+  EXPECT_EQ(fw.values.pid_position_kp_Nm_rev, 10.0);
+  const auto set = fw.settings();
+  ASSERT_EQ(set.size(), 4u);
+  EXPECT_EQ(set[0].key->key, "servo.pid_dq.kp");
+  EXPECT_EQ(set[0].value, 0.5);
+  EXPECT_EQ(set[1].key->key, "motor.invert");
+  EXPECT_EQ(set[1].value, 1.0);
+  EXPECT_EQ(set[2].key->key, "encoder.cpr");
+  EXPECT_EQ(set[2].value, 4096.0);
+  EXPECT_EQ(set[3].key->key, "servo.max_current_A");
+  EXPECT_EQ(set[3].value, 12.5);
+  EXPECT_TRUE(d->motors[0].firmware.empty());
+}
+
+// sim_preset takes only the names of libs/motor's preset table (focrt-fw-sim's old spelling x4114 is not
+// one).
+TEST(Deployment, UnknownSimPresetIsAnErrorNamingTheChoices) {
+  const std::string text =
+      replace(kGood, "    gear_ratio: 2.0\n", "    gear_ratio: 2.0\n    sim_preset: x4114\n");
+  const auto d = load_deployment_from_string(text, "x.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().rfind("x.yaml:" + where(text, "x4114") + ": motors[1].sim_preset: ", 0), 0u)
+      << d.error();
+  EXPECT_NE(d.error().find("x4114_class"), std::string::npos) << d.error();
 }
 
 TEST(Deployment, MissingRequiredKeyNamesTheMapping) {

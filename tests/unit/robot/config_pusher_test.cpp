@@ -11,7 +11,7 @@ TEST(RobotConfigPusher, SetsAndReadsBackEveryKeyOfEveryMotor) {
   const auto d = robot_test::load("sim_leg.yaml");
   fr::ConfigPusher p(d, {});
   std::size_t expected = 0;
-  for (const auto& m : d.motors) expected += m.firmware.values.size();
+  for (const auto& m : d.motors) expected += m.firmware.size();
   ASSERT_EQ(p.items(), expected);
   std::size_t sets = 0, gets = 0;
   std::int64_t now = 0;
@@ -28,7 +28,16 @@ TEST(RobotConfigPusher, SetsAndReadsBackEveryKeyOfEveryMotor) {
       const std::string key = t.substr(9);
       const auto* m = d.find_motor(r->motor_id);
       ASSERT_NE(m, nullptr);
-      p.on_reply(r->motor_id, r->seq, std::to_string(m->firmware.values.at(key)) + "\r\n", true, now);
+      double pushed = 0.0;
+      bool found = false;
+      for (const auto& st : m->firmware.settings()) {
+        if (st.key->key == key) {
+          pushed = st.value;
+          found = true;
+        }
+      }
+      ASSERT_TRUE(found) << key;
+      p.on_reply(r->motor_id, r->seq, std::to_string(pushed) + "\r\n", true, now);
     }
     now += 1000;
   }
@@ -46,7 +55,7 @@ TEST(RobotConfigPusher, ReadBackMismatchFailsNamingTheMotorAndKey) {
   p.on_reply(r->motor_id, r->seq, "12345", true, 0);
   EXPECT_TRUE(p.failed());
   EXPECT_EQ(p.failed_motor(), d.motors[0].id);
-  EXPECT_NE(p.error().find(d.motors[0].firmware.values.begin()->first), std::string::npos);
+  EXPECT_NE(p.error().find(d.motors[0].firmware.settings().front().key->key), std::string::npos);
 }
 
 TEST(RobotConfigPusher, ControllerErrorFails) {

@@ -41,7 +41,7 @@ fi::JointSetpoint sp(std::uint8_t id, double pos, double vel = 0.0, double ff = 
 
 focrt::config::Deployment leg_with_setpoints() {
   auto d = load("sim_leg.yaml");
-  for (auto& m : d.motors) m.firmware.values.clear();
+  for (auto& m : d.motors) m.firmware = {};
   d.telemetry.setpoints_enabled = true;
   return d;
 }

@@ -50,7 +50,7 @@ struct Running {
     EXPECT_EQ(sup.state(), fi::SupervisorState::kRunning);
   }
   static focrt::config::Deployment strip(focrt::config::Deployment dep) {
-    for (auto& m : dep.motors) m.firmware.values.clear();
+    for (auto& m : dep.motors) m.firmware = {};
     return dep;
   }
   // One healthy cycle: states then the controller's answer.
@@ -92,13 +92,20 @@ TEST(RobotSupervisor, DeploymentWithFirmwareKeysWaitsForConfigurationBeforeArmin
   EXPECT_EQ(s->state(), fi::SupervisorState::kArmed);
 }
 
-TEST(RobotSupervisor, UnknownSimPresetIsRefusedNamingTheMotorAndPreset) {
+// The torque constant behind the current limit is the firmware's: from motor.Kv as the deployment sets
+// it, the firmware's default KV (fw/config.hpp: 340 rpm/V) otherwise, never the simulator's motor class.
+TEST(RobotSupervisor, TorqueConstantFollowsTheFirmwareKvNotTheSimPreset) {
   auto d = load("sim_leg.yaml");
-  d.motors[1].sim_preset = "x4114";  // focrt-fw-sim's old spelling, not a preset name
+  d.motors[0].sim_preset = "gimbal_4822_class";  // a 90 rpm/V motor class: must not enter
+  d.motors[0].firmware = {};
+  d.motors[1].firmware = {};
+  d.motors[1].firmware.set(focrt::config::firmware_key_index("motor.Kv"), 100.0);
   const auto s = fr::Supervisor::create(d, 1000.0);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("motor " + std::to_string(d.motors[1].id)), std::string::npos) << s.error();
-  EXPECT_NE(s.error().find("unknown sim_preset x4114"), std::string::npos) << s.error();
+  ASSERT_TRUE(s.ok()) << s.error();
+  // conventions.md: Kt_q = (√3/2)·60/(2π·KV) with KV the line-line peak back-EMF constant.
+  const auto kt = [](double kv) { return std::sqrt(3.0) / 2.0 * 60.0 / (2.0 * std::numbers::pi * kv); };
+  EXPECT_NEAR(s->limits(0).kt_Nm_A, kt(340.0), 1e-12);
+  EXPECT_NEAR(s->limits(1).kt_Nm_A, kt(100.0), 1e-12);
 }
 
 TEST(RobotSupervisor, FailedConfigurationLatchesSafeNamingTheMotor) {

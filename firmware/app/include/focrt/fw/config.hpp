@@ -1,9 +1,10 @@
 // The servo's configuration: one plain struct whose serialize() visitor is the schema table — every field
-// with its seed/moteus key, unit, range and (as the in-class initializer) default, in one place. The same
-// visitor drives key lookup for the diagnostic `conf get/set` (below, freestanding: no heap, no strings
-// beyond the literal keys), enumeration and telemetry. NaN means "not set" where the schema allows it (the
-// current-loop gains then come from servo.current_bw_hz). Nothing here runs in the ISR, and nothing here
-// may ever accept a value outside its range.
+// with its seed/moteus key, unit, range, one line of documentation and (as the in-class initializer)
+// default, in one place. The same visitor drives key lookup for the diagnostic `conf get/set` (below,
+// freestanding: no heap, no strings beyond the literals), enumeration and telemetry, and the host's table
+// of the keys a deployment may set (libs/config firmware_schema.hpp). NaN means "not set" where the schema
+// allows it (the current-loop gains then come from servo.current_bw_hz). Nothing here runs in the ISR, and
+// nothing here may ever accept a value outside its range.
 #pragma once
 
 #include <cmath>
@@ -21,6 +22,7 @@ struct FieldInfo {
   float min;
   float max;
   bool nan_allowed = false;
+  const char* doc = "";  // one line for the documentation (docs/firmware.md's table is generated from it)
 };
 
 template <typename T>
@@ -72,52 +74,131 @@ struct ServoConfig {
   T motor_thermal_resistance_K_W = T(0.67);
   T motor_ambient_C = T(25);
 
+  // constexpr so the host can build its table of the firmware's keys at compile time (libs/config).
   template <class A>
-  void serialize(A* a) {
+  constexpr void serialize(A* a) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
-    a->visit(FieldInfo{"servo.pwm_rate_hz", "Hz", 15000.0f, 60000.0f}, &pwm_rate_Hz);
-    a->visit(FieldInfo{"servo.current_bw_hz", "Hz", 10.0f, 5000.0f}, &current_bw_Hz);
-    a->visit(FieldInfo{"servo.pid_dq.kp", "V/A", 0.0f, 1000.0f, true}, &pid_dq_kp_V_A);
-    a->visit(FieldInfo{"servo.pid_dq.ki", "V/(A s)", 0.0f, 1e7f, true}, &pid_dq_ki_V_A_s);
-    a->visit(FieldInfo{"servo.pid_position.kp", "N m/rev", 0.0f, 1e5f}, &pid_position_kp_Nm_rev);
-    a->visit(FieldInfo{"servo.pid_position.ki", "N m/(rev s)", 0.0f, 1e6f}, &pid_position_ki_Nm_rev_s);
-    a->visit(FieldInfo{"servo.pid_position.kd", "N m s/rev", 0.0f, 1e3f}, &pid_position_kd_Nm_s_rev);
-    a->visit(FieldInfo{"servo.pid_position.ilimit", "N m", 0.0f, 100.0f}, &pid_position_ilimit_Nm);
-    a->visit(FieldInfo{"servo.max_current_A", "A", 0.0f, 500.0f}, &max_current_A);
-    a->visit(FieldInfo{"servo.peak_current_A", "A", 0.0f, 500.0f}, &peak_current_A);
-    a->visit(FieldInfo{"servo.peak_time_s", "s", 0.0f, 60.0f}, &peak_time_s);
-    a->visit(FieldInfo{"servo.overcurrent_trip_ratio", "", 1.2f, 1.3f}, &overcurrent_trip_ratio);
-    a->visit(FieldInfo{"servo.derate_temperature", "C", -40.0f, 200.0f}, &derate_temperature_C);
-    a->visit(FieldInfo{"servo.fault_temperature", "C", -40.0f, 200.0f}, &fault_temperature_C);
-    a->visit(FieldInfo{"servo.default_timeout_s", "s", 0.0f, 100.0f, true}, &default_timeout_s);
-    a->visit(FieldInfo{"servo.timeout_mode", "mode", 0.0f, 12.0f}, &timeout_mode);
-    a->visit(FieldInfo{"servo.max_voltage", "V", 5.0f, 100.0f}, &max_voltage_V);
-    a->visit(FieldInfo{"servo.min_voltage", "V", 0.0f, 100.0f}, &min_voltage_V);
-    a->visit(FieldInfo{"servo.max_voltage_ratio", "", 0.1f, 1.0f}, &max_voltage_ratio);
-    a->visit(FieldInfo{"servo.max_velocity", "rev/s", 0.0f, 1e4f}, &max_velocity_rev_s);
-    a->visit(FieldInfo{"servo.default_velocity_limit", "rev/s", 0.0f, kInf, true},
+    a->visit(FieldInfo{"servo.pwm_rate_hz", "Hz", 15000.0f, 60000.0f, false, "PWM and ISR rate"},
+             &pwm_rate_Hz);
+    a->visit(FieldInfo{"servo.current_bw_hz", "Hz", 10.0f, 5000.0f, false,
+                       "current-loop bandwidth the dq gains are designed for (when pid_dq.kp/ki are NaN)"},
+             &current_bw_Hz);
+    a->visit(
+        FieldInfo{"servo.pid_dq.kp", "V/A", 0.0f, 1000.0f, true,
+                  "dq current-loop proportional gain; NaN: designed from current_bw_hz for the sampled loop"},
+        &pid_dq_kp_V_A);
+    a->visit(
+        FieldInfo{"servo.pid_dq.ki", "V/(A s)", 0.0f, 1e7f, true,
+                  "dq current-loop integral gain; NaN: designed from current_bw_hz for the sampled loop"},
+        &pid_dq_ki_V_A_s);
+    a->visit(FieldInfo{"servo.pid_position.kp", "N m/rev", 0.0f, 1e5f, false,
+                       "position-loop stiffness per motor revolution (scaled by each command's kp_scale)"},
+             &pid_position_kp_Nm_rev);
+    a->visit(
+        FieldInfo{"servo.pid_position.ki", "N m/(rev s)", 0.0f, 1e6f, false, "position-loop integral gain"},
+        &pid_position_ki_Nm_rev_s);
+    a->visit(FieldInfo{"servo.pid_position.kd", "N m s/rev", 0.0f, 1e3f, false,
+                       "position-loop damping (scaled by each command's kd_scale)"},
+             &pid_position_kd_Nm_s_rev);
+    a->visit(FieldInfo{"servo.pid_position.ilimit", "N m", 0.0f, 100.0f, false,
+                       "bound of the position loop's integral torque"},
+             &pid_position_ilimit_Nm);
+    a->visit(FieldInfo{"servo.max_current_A", "A", 0.0f, 500.0f, false,
+                       "continuous current limit (dq vector magnitude); at most peak_current_A"},
+             &max_current_A);
+    a->visit(FieldInfo{"servo.peak_current_A", "A", 0.0f, 500.0f, false,
+                       "current allowed for peak_time_s from a full I²t budget"},
+             &peak_current_A);
+    a->visit(FieldInfo{"servo.peak_time_s", "s", 0.0f, 60.0f, false,
+                       "time peak_current_A may flow from a full I²t budget"},
+             &peak_time_s);
+    a->visit(FieldInfo{"servo.overcurrent_trip_ratio", "", 1.2f, 1.3f, false,
+                       "per-sample overcurrent trip at this × peak_current_A (fault 33)"},
+             &overcurrent_trip_ratio);
+    a->visit(FieldInfo{"servo.derate_temperature", "C", -40.0f, 200.0f, false,
+                       "temperature where the current limit starts to derate (to zero at fault_temperature)"},
+             &derate_temperature_C);
+    a->visit(FieldInfo{"servo.fault_temperature", "C", -40.0f, 200.0f, false,
+                       "over-temperature fault (fault 38); above derate_temperature"},
+             &fault_temperature_C);
+    a->visit(FieldInfo{"servo.default_timeout_s", "s", 0.0f, 100.0f, true,
+                       "command watchdog in modes 8, 9, 10, 12 (mode 11 when it fires); NaN: off"},
+             &default_timeout_s);
+    a->visit(
+        FieldInfo{"servo.timeout_mode", "mode", 0.0f, 12.0f, false,
+                  "what the watchdog leaves the motor in: 12 damping, 0 freewheel (no other value works)"},
+        &timeout_mode);
+    a->visit(FieldInfo{"servo.max_voltage", "V", 5.0f, 100.0f, false,
+                       "bus over-voltage fault (fault 34); above min_voltage"},
+             &max_voltage_V);
+    a->visit(FieldInfo{"servo.min_voltage", "V", 0.0f, 100.0f, false, "bus under-voltage fault (fault 40)"},
+             &min_voltage_V);
+    a->visit(FieldInfo{"servo.max_voltage_ratio", "", 0.1f, 1.0f, false,
+                       "usable fraction of Vbus/√3 for the voltage vector"},
+             &max_voltage_ratio);
+    a->visit(FieldInfo{"servo.max_velocity", "rev/s", 0.0f, 1e4f, false,
+                       "above this speed no torque is applied in the direction of motion"},
+             &max_velocity_rev_s);
+    a->visit(FieldInfo{"servo.default_velocity_limit", "rev/s", 0.0f, kInf, true,
+                       "velocity limit of position commands that set none; NaN: no limit"},
              &default_velocity_limit_rev_s);
-    a->visit(FieldInfo{"servo.default_accel_limit", "rev/s^2", 0.0f, kInf, true},
+    a->visit(FieldInfo{"servo.default_accel_limit", "rev/s^2", 0.0f, kInf, true,
+                       "acceleration limit of position commands that set none; NaN: no limit"},
              &default_accel_limit_rev_s2);
-    a->visit(FieldInfo{"servo.flux_brake_min_voltage", "V", 0.0f, 100.0f}, &flux_brake_min_voltage_V);
-    a->visit(FieldInfo{"servo.flux_brake_resistance_ohm", "ohm", 0.001f, 100.0f}, &flux_brake_resistance_ohm);
-    a->visit(FieldInfo{"servo.fw_enable", "bool", 0.0f, 1.0f}, &fw_enable);
-    a->visit(FieldInfo{"servo.fw_threshold", "", 0.5f, 1.0f}, &fw_threshold);
-    a->visit(FieldInfo{"servo.fw_gain_A_s", "A/s", 0.0f, 1e7f}, &fw_gain_A_s);
-    a->visit(FieldInfo{"servo.fw_max_id_A", "A", 0.0f, 500.0f}, &fw_max_id_A);
-    a->visit(FieldInfo{"servo.delay_comp_periods", "periods", 0.0f, 3.0f}, &delay_comp_periods);
-    a->visit(FieldInfo{"encoder.cpr", "counts", 16.0f, 16777216.0f}, &encoder_cpr);
-    a->visit(FieldInfo{"encoder.pll_filter_hz", "Hz", 10.0f, 5000.0f}, &encoder_pll_filter_Hz);
-    a->visit(FieldInfo{"encoder.offset_rev", "rev", 0.0f, 1.0f}, &encoder_offset_rev);
-    a->visit(FieldInfo{"encoder.max_speed_rev_s", "rev/s", 1.0f, 2000.0f}, &encoder_max_speed_rev_s);
-    a->visit(FieldInfo{"motor.poles", "", 2.0f, 100.0f}, &motor_poles);
-    a->visit(FieldInfo{"motor.invert", "bool", 0.0f, 1.0f}, &motor_invert);
-    a->visit(FieldInfo{"motor.resistance_ohm", "ohm", 1e-4f, 100.0f}, &motor_resistance_ohm);
-    a->visit(FieldInfo{"motor.inductance_H", "H", 1e-7f, 1.0f}, &motor_inductance_H);
-    a->visit(FieldInfo{"motor.Kv", "rpm/V", 1.0f, 1e5f}, &motor_kv_rpm_V);
-    a->visit(FieldInfo{"motor.thermal_capacity_J_K", "J/K", 0.1f, 1e5f}, &motor_thermal_capacity_J_K);
-    a->visit(FieldInfo{"motor.thermal_resistance_K_W", "K/W", 0.01f, 1e3f}, &motor_thermal_resistance_K_W);
-    a->visit(FieldInfo{"motor.ambient_C", "C", -40.0f, 100.0f}, &motor_ambient_C);
+    a->visit(FieldInfo{"servo.flux_brake_min_voltage", "V", 0.0f, 100.0f, false,
+                       "bus voltage above which d current dissipates energy (flux braking)"},
+             &flux_brake_min_voltage_V);
+    a->visit(FieldInfo{"servo.flux_brake_resistance_ohm", "ohm", 0.001f, 100.0f, false,
+                       "flux braking: d current = (Vbus − flux_brake_min_voltage) / this"},
+             &flux_brake_resistance_ohm);
+    a->visit(FieldInfo{"servo.fw_enable", "bool", 0.0f, 1.0f, false, "field weakening on"}, &fw_enable);
+    a->visit(FieldInfo{"servo.fw_threshold", "", 0.5f, 1.0f, false,
+                       "field weakening starts at this fraction of the available voltage"},
+             &fw_threshold);
+    a->visit(FieldInfo{"servo.fw_gain_A_s", "A/s", 0.0f, 1e7f, false, "field-weakening integrator gain"},
+             &fw_gain_A_s);
+    a->visit(FieldInfo{"servo.fw_max_id_A", "A", 0.0f, 500.0f, false,
+                       "largest negative d current field weakening applies"},
+             &fw_max_id_A);
+    a->visit(FieldInfo{"servo.delay_comp_periods", "periods", 0.0f, 3.0f, false,
+                       "PWM periods the inverse Park angle is advanced to compensate the loop delay"},
+             &delay_comp_periods);
+    a->visit(FieldInfo{"encoder.cpr", "counts", 16.0f, 16777216.0f, false,
+                       "encoder counts per mechanical revolution"},
+             &encoder_cpr);
+    a->visit(FieldInfo{"encoder.pll_filter_hz", "Hz", 10.0f, 5000.0f, false,
+                       "bandwidth of the encoder's type-II PLL (position, velocity)"},
+             &encoder_pll_filter_Hz);
+    a->visit(FieldInfo{"encoder.offset_rev", "rev", 0.0f, 1.0f, false,
+                       "encoder reading at electrical angle 0 (d axis on phase a)"},
+             &encoder_offset_rev);
+    a->visit(FieldInfo{"encoder.max_speed_rev_s", "rev/s", 1.0f, 2000.0f, false,
+                       "fastest real motion; a larger jump between samples is an encoder fault (35)"},
+             &encoder_max_speed_rev_s);
+    a->visit(FieldInfo{"motor.poles", "", 2.0f, 100.0f, false,
+                       "magnet poles (an even number: twice the pole pairs)"},
+             &motor_poles);
+    a->visit(FieldInfo{"motor.invert", "bool", 0.0f, 1.0f, false,
+                       "swap phases b and c and negate the encoder (at the HAL boundary)"},
+             &motor_invert);
+    a->visit(FieldInfo{"motor.resistance_ohm", "ohm", 1e-4f, 100.0f, false, "phase resistance"},
+             &motor_resistance_ohm);
+    a->visit(FieldInfo{"motor.inductance_H", "H", 1e-7f, 1.0f, false, "phase inductance"},
+             &motor_inductance_H);
+    a->visit(
+        FieldInfo{
+            "motor.Kv", "rpm/V", 1.0f, 1e5f, false,
+            "speed constant, line-line peak back-EMF (docs/conventions.md); gives Kt and the flux linkage"},
+        &motor_kv_rpm_V);
+    a->visit(FieldInfo{"motor.thermal_capacity_J_K", "J/K", 0.1f, 1e5f, false,
+                       "winding thermal capacity (thermal model)"},
+             &motor_thermal_capacity_J_K);
+    a->visit(FieldInfo{"motor.thermal_resistance_K_W", "K/W", 0.01f, 1e3f, false,
+                       "winding-to-ambient thermal resistance (thermal model)"},
+             &motor_thermal_resistance_K_W);
+    a->visit(FieldInfo{"motor.ambient_C", "C", -40.0f, 100.0f, false,
+                       "ambient temperature the thermal model starts from"},
+             &motor_ambient_C);
   }
 };
 

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "focrt/config/firmware_keys.hpp"
+#include "focrt/config/firmware_schema.hpp"
 #include "focrt/config/schema.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/motor/presets.hpp"

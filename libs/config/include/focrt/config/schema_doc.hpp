@@ -14,7 +14,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "focrt/config/firmware_keys.hpp"
+#include "focrt/config/firmware_schema.hpp"
 #include "focrt/config/schema.hpp"
 #include "focrt/config/yaml_reader.hpp"
 
@@ -136,7 +136,7 @@ class SchemaDoc {
     }
   }
   void describe(const std::string& p, FirmwareConfig&, const Schema& s) {
-    add(p, "mapping firmware key → number", "{}", s, "keys of kFirmwareKeys (docs/host-runtime.md)");
+    add(p, "mapping firmware key → number", "{}", s, "the firmware's keys (docs/firmware.md)");
   }
   template <class S>
   requires detail::HasSerialize<S>

@@ -21,7 +21,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "focrt/config/firmware_keys.hpp"
+#include "focrt/config/firmware_schema.hpp"
 #include "focrt/config/schema.hpp"
 
 namespace focrt::config {
@@ -344,23 +344,24 @@ class YamlReader {
     }
   }
 
-  // Firmware keys: names from kFirmwareKeys, each value within that key's range.
+  // Firmware keys: names from the firmware's schema (kFirmwareKeys), each value one the firmware accepts.
   void read_value(const YAML::Node& n, const std::string& path, FirmwareConfig& out, const Schema&) {
     if (!n.IsMap()) {
       error(n, path, "expected a mapping of firmware keys to numbers, got " + describe(n));
       return;
     }
-    out.values.clear();
+    out = FirmwareConfig{};
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.Scalar();
       const std::string p = path + "." + key;
-      const auto fk = find_firmware_key(key);
-      if (!fk) {
+      const std::size_t index = firmware_key_index(key);
+      if (index == kFirmwareKeyCount) {
         error(it->first, p,
-              "unknown firmware key '" + key + "' (see kFirmwareKeys in focrt/config/firmware_keys.hpp)");
+              "unknown firmware key '" + key + "' (the firmware's keys: docs/firmware.md, Configuration)");
         continue;
       }
-      if (out.values.count(key)) {
+      const FirmwareKey& fk = kFirmwareKeys[index];
+      if (out.sets(index)) {
         error(it->first, p, "duplicate key '" + key + "'");
         continue;
       }
@@ -369,29 +370,35 @@ class YamlReader {
       if (!expect_scalar(v, p, "a number")) continue;
       double d = 0.0;
       bool b = false;
-      if (fk->integer && fk->unit == "bool" && YAML::convert<bool>::decode(v, b) && v.Tag() != "!") {
+      if (fk.type == FirmwareKeyType::kBool && YAML::convert<bool>::decode(v, b) && v.Tag() != "!") {
         d = b ? 1.0 : 0.0;
       } else if (v.Tag() == "!" || !YAML::convert<double>::decode(v, d)) {
         error(v, p, "expected a number, got \"" + v.Scalar() + "\"");
         continue;
       }
-      if (std::isnan(d)) {
-        if (!fk->nan_allowed) error(v, p, "NaN is not allowed for this key");
-        if (fk->nan_allowed) out.values.emplace(key, d);
+      if (std::isnan(d) && !fk.nan_allowed) {
+        error(v, p, "NaN is not allowed for this key");
         continue;
       }
-      if (fk->integer && d != std::floor(d)) {
+      // Whole numbers as the firmware judges them: in the float32 it parses the value into.
+      const float f = static_cast<float>(d);
+      if (fk.type == FirmwareKeyType::kBool && f != 0.0f && f != 1.0f) {
+        error(v, p, "expected true or false (or 0, 1), got " + v.Scalar());
+        continue;
+      }
+      if (fk.type == FirmwareKeyType::kInteger && !std::isnan(d) && f != std::floor(f)) {
         error(v, p, "expected a whole number, got " + v.Scalar());
         continue;
       }
-      const std::string unit = fk->unit.empty() ? "" : " " + std::string(fk->unit);
-      if (d < fk->min || d > fk->max) {
+      if (!firmware_accepts(fk, d)) {
+        const std::string unit = fk.unit.empty() ? "" : " " + std::string(fk.unit);
+        const double max = static_cast<double>(fk.max);
         error(v, p,
-              number_text(d) + unit + " is outside " + number_text(fk->min) + " .. " +
-                  (fk->max >= kFirmwareInf ? std::string("inf") : number_text(fk->max)) + unit);
+              number_text(d) + unit + " is outside " + number_text(static_cast<double>(fk.min)) + " .. " +
+                  (std::isinf(max) ? std::string("inf") : number_text(max)) + unit);
         continue;
       }
-      out.values.emplace(key, d);
+      out.set(index, d);
     }
   }
 
