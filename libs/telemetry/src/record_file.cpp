@@ -5,78 +5,195 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <span>
 #include <string_view>
+#include <tuple>
 #include <utility>
+#include <variant>
 
 namespace focrt::telemetry {
 namespace {
 
-constexpr const char* kColumnsMS =
-    "recv_ns seq sample_time_ns publish_time_ns dds_publish_time_ns index id joint_name mode fault stale "
-    "position_rad velocity_rad_s torque_Nm q_current_A d_current_A voltage_V motor_temp_C board_temp_C";
-constexpr const char* kColumnsMC =
-    "recv_ns seq source_seq source_sample_time_ns publish_time_ns dds_publish_time_ns index id mode limited "
-    "position_rad velocity_rad_s feedforward_torque_Nm kp_scale kd_scale max_torque_Nm q_current_A "
-    "d_current_A";
-constexpr const char* kColumnsJC =
-    "recv_ns seq source_seq source_sample_time_ns publish_time_ns dds_publish_time_ns index motor_id "
-    "joint_name "
-    "mode position_rad velocity_rad_s feedforward_torque_Nm kp_scale kd_scale max_torque_Nm";
-constexpr const char* kColumnsSS =
-    "recv_ns seq publish_time_ns dds_publish_time_ns state safe_action fault_reason faulted_motor_id "
-    "fault_code "
-    "fault_time_ns last_heartbeat_age_ns commands_limited setpoints_vetted setpoints_clamped "
-    "setpoints_rejected last_setpoint_clamp_motor_id last_setpoint_clamp_field "
-    "last_setpoint_clamp_requested last_setpoint_clamp_applied";
-constexpr const char* kColumnsFE =
-    "recv_ns seq time_ns dds_publish_time_ns source motor_id fault_code fault_reason supervisor_state "
-    "description";
-constexpr const char* kColumnsLS =
-    "recv_ns process pid seq publish_time_ns dds_publish_time_ns period_ns cycles overruns missed_periods "
-    "deadline_misses dropped_samples realtime wake_p50_ns wake_p99_ns wake_max_ns cycle_p50_ns cycle_p99_ns "
-    "cycle_max_ns";
+// The record layout, once: per tag, its columns in file order, each naming the row field it holds. The
+// writer formats a row by this table, the reader parses one by it, and the #columns header lines list it.
+template <class Row>
+struct Column {
+  const char* name;
+  std::variant<std::int64_t Row::*, std::uint64_t Row::*, std::uint32_t Row::*, double Row::*,
+               std::string Row::*>
+      field;
+};
 
-std::size_t count_columns(const char* cols) {
-  std::size_t n = 1;
-  for (const char* p = cols; *p; ++p) n += (*p == ' ');
-  return n;
+template <class Row>
+struct Table {
+  const char* tag;
+  std::span<const Column<Row>> columns;
+  std::vector<Row> Recording::*rows;
+};
+
+using MS = MotorStateRow;
+constexpr Column<MS> kColumnsMS[] = {{"recv_ns", &MS::recv_ns},
+                                     {"seq", &MS::seq},
+                                     {"sample_time_ns", &MS::sample_time_ns},
+                                     {"publish_time_ns", &MS::publish_time_ns},
+                                     {"dds_publish_time_ns", &MS::dds_publish_time_ns},
+                                     {"index", &MS::index},
+                                     {"id", &MS::id},
+                                     {"joint_name", &MS::joint_name},
+                                     {"mode", &MS::mode},
+                                     {"fault", &MS::fault},
+                                     {"stale", &MS::stale},
+                                     {"position_rad", &MS::position_rad},
+                                     {"velocity_rad_s", &MS::velocity_rad_s},
+                                     {"torque_Nm", &MS::torque_Nm},
+                                     {"q_current_A", &MS::q_current_A},
+                                     {"d_current_A", &MS::d_current_A},
+                                     {"voltage_V", &MS::voltage_V},
+                                     {"motor_temp_C", &MS::motor_temp_C},
+                                     {"board_temp_C", &MS::board_temp_C}};
+
+using MC = MotorCommandRow;
+constexpr Column<MC> kColumnsMC[] = {{"recv_ns", &MC::recv_ns},
+                                     {"seq", &MC::seq},
+                                     {"source_seq", &MC::source_seq},
+                                     {"source_sample_time_ns", &MC::source_sample_time_ns},
+                                     {"publish_time_ns", &MC::publish_time_ns},
+                                     {"dds_publish_time_ns", &MC::dds_publish_time_ns},
+                                     {"index", &MC::index},
+                                     {"id", &MC::id},
+                                     {"mode", &MC::mode},
+                                     {"limited", &MC::limited},
+                                     {"position_rad", &MC::position_rad},
+                                     {"velocity_rad_s", &MC::velocity_rad_s},
+                                     {"feedforward_torque_Nm", &MC::feedforward_torque_Nm},
+                                     {"kp_scale", &MC::kp_scale},
+                                     {"kd_scale", &MC::kd_scale},
+                                     {"max_torque_Nm", &MC::max_torque_Nm},
+                                     {"q_current_A", &MC::q_current_A},
+                                     {"d_current_A", &MC::d_current_A}};
+
+using JC = JointCommandRow;
+constexpr Column<JC> kColumnsJC[] = {{"recv_ns", &JC::recv_ns},
+                                     {"seq", &JC::seq},
+                                     {"source_seq", &JC::source_seq},
+                                     {"source_sample_time_ns", &JC::source_sample_time_ns},
+                                     {"publish_time_ns", &JC::publish_time_ns},
+                                     {"dds_publish_time_ns", &JC::dds_publish_time_ns},
+                                     {"index", &JC::index},
+                                     {"motor_id", &JC::motor_id},
+                                     {"joint_name", &JC::joint_name},
+                                     {"mode", &JC::mode},
+                                     {"position_rad", &JC::position_rad},
+                                     {"velocity_rad_s", &JC::velocity_rad_s},
+                                     {"feedforward_torque_Nm", &JC::feedforward_torque_Nm},
+                                     {"kp_scale", &JC::kp_scale},
+                                     {"kd_scale", &JC::kd_scale},
+                                     {"max_torque_Nm", &JC::max_torque_Nm}};
+
+using SS = SupervisorStatusRow;
+constexpr Column<SS> kColumnsSS[] = {{"recv_ns", &SS::recv_ns},
+                                     {"seq", &SS::seq},
+                                     {"publish_time_ns", &SS::publish_time_ns},
+                                     {"dds_publish_time_ns", &SS::dds_publish_time_ns},
+                                     {"state", &SS::state},
+                                     {"safe_action", &SS::safe_action},
+                                     {"fault_reason", &SS::fault_reason},
+                                     {"faulted_motor_id", &SS::faulted_motor_id},
+                                     {"fault_code", &SS::fault_code},
+                                     {"fault_time_ns", &SS::fault_time_ns},
+                                     {"last_heartbeat_age_ns", &SS::last_heartbeat_age_ns},
+                                     {"commands_limited", &SS::commands_limited},
+                                     {"setpoints_vetted", &SS::setpoints_vetted},
+                                     {"setpoints_clamped", &SS::setpoints_clamped},
+                                     {"setpoints_rejected", &SS::setpoints_rejected},
+                                     {"last_setpoint_clamp_motor_id", &SS::last_setpoint_clamp_motor_id},
+                                     {"last_setpoint_clamp_field", &SS::last_setpoint_clamp_field},
+                                     {"last_setpoint_clamp_requested", &SS::last_setpoint_clamp_requested},
+                                     {"last_setpoint_clamp_applied", &SS::last_setpoint_clamp_applied}};
+
+using FE = FaultEventRow;
+constexpr Column<FE> kColumnsFE[] = {{"recv_ns", &FE::recv_ns},
+                                     {"seq", &FE::seq},
+                                     {"time_ns", &FE::time_ns},
+                                     {"dds_publish_time_ns", &FE::dds_publish_time_ns},
+                                     {"source", &FE::source},
+                                     {"motor_id", &FE::motor_id},
+                                     {"fault_code", &FE::fault_code},
+                                     {"fault_reason", &FE::fault_reason},
+                                     {"supervisor_state", &FE::supervisor_state},
+                                     {"description", &FE::description}};
+
+using LS = LoopStatsRow;
+constexpr Column<LS> kColumnsLS[] = {{"recv_ns", &LS::recv_ns},
+                                     {"process", &LS::process},
+                                     {"pid", &LS::pid},
+                                     {"seq", &LS::seq},
+                                     {"publish_time_ns", &LS::publish_time_ns},
+                                     {"dds_publish_time_ns", &LS::dds_publish_time_ns},
+                                     {"period_ns", &LS::period_ns},
+                                     {"cycles", &LS::cycles},
+                                     {"overruns", &LS::overruns},
+                                     {"missed_periods", &LS::missed_periods},
+                                     {"deadline_misses", &LS::deadline_misses},
+                                     {"dropped_samples", &LS::dropped_samples},
+                                     {"realtime", &LS::realtime},
+                                     {"wake_p50_ns", &LS::wake_p50_ns},
+                                     {"wake_p99_ns", &LS::wake_p99_ns},
+                                     {"wake_max_ns", &LS::wake_max_ns},
+                                     {"cycle_p50_ns", &LS::cycle_p50_ns},
+                                     {"cycle_p99_ns", &LS::cycle_p99_ns},
+                                     {"cycle_max_ns", &LS::cycle_max_ns}};
+
+// Every tag, in the order of the #columns lines.
+constexpr std::tuple kTables{Table<MS>{"MS", kColumnsMS, &Recording::motor_states},
+                             Table<MC>{"MC", kColumnsMC, &Recording::motor_commands},
+                             Table<JC>{"JC", kColumnsJC, &Recording::joint_commands},
+                             Table<SS>{"SS", kColumnsSS, &Recording::supervisor_status},
+                             Table<FE>{"FE", kColumnsFE, &Recording::faults},
+                             Table<LS>{"LS", kColumnsLS, &Recording::loop_stats}};
+
+template <class Row>
+const Table<Row>& table_for() {
+  return std::get<Table<Row>>(kTables);
 }
 
-// One CSV line under construction.
-class Line {
- public:
-  explicit Line(const char* tag) : s_(tag) { s_.reserve(256); }
-  Line& i(std::int64_t v) {
-    char b[32];
-    std::snprintf(b, sizeof b, ",%" PRId64, v);
-    s_ += b;
-    return *this;
-  }
-  Line& u(std::uint64_t v) {
-    char b[32];
-    std::snprintf(b, sizeof b, ",%" PRIu64, v);
-    s_ += b;
-    return *this;
-  }
-  Line& d(double v) {
-    char b[40];
-    std::snprintf(b, sizeof b, ",%.17g", v);
-    s_ += b;
-    return *this;
-  }
-  Line& t(const char* text) {
-    s_ += ',';
-    for (const char* p = text; *p; ++p) {
-      const char c = *p;
-      s_ += c == ',' ? ';' : (c == '\n' || c == '\r') ? ' ' : c;
-    }
-    return *this;
-  }
-  const std::string& str() const { return s_; }
+template <class Row>
+std::string columns_line(const Table<Row>& t) {
+  std::string s = std::string("#columns ") + t.tag;
+  for (const Column<Row>& c : t.columns) s += std::string(" ") + c.name;
+  return s;
+}
 
- private:
-  std::string s_;
-};
+// One CSV line: the tag, then every column of the row. Integers in decimal, doubles with 17 significant
+// digits (they read back bit-exact), text with ',' as ';' and line breaks as ' '.
+template <class Row>
+std::string format_row(const Row& r) {
+  const Table<Row>& t = table_for<Row>();
+  std::string s = t.tag;
+  s.reserve(256);
+  for (const Column<Row>& c : t.columns) {
+    char b[40];
+    std::visit(
+        [&](auto member) {
+          const auto& v = r.*member;
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::string>) {
+            s += ',';
+            for (const char ch : v) s += ch == ',' ? ';' : (ch == '\n' || ch == '\r') ? ' ' : ch;
+            return;
+          } else if constexpr (std::is_same_v<V, double>) {
+            std::snprintf(b, sizeof b, ",%.17g", v);
+          } else if constexpr (std::is_same_v<V, std::int64_t>) {
+            std::snprintf(b, sizeof b, ",%" PRId64, v);
+          } else {
+            std::snprintf(b, sizeof b, ",%" PRIu64, static_cast<std::uint64_t>(v));
+          }
+          s += b;
+        },
+        c.field);
+  }
+  return s;
+}
 
 // Cursor over the fields of one parsed line.
 class Fields {
@@ -141,6 +258,48 @@ std::vector<std::string_view> split(std::string_view line) {
   }
 }
 
+// Parses the fields after the tag into a row of table t; false if their number or any of them is wrong.
+template <class Row>
+bool parse_row(const Table<Row>& t, Fields& f, Row& r) {
+  for (const Column<Row>& c : t.columns) {
+    std::visit(
+        [&](auto member) {
+          auto& v = r.*member;
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::string>) {
+            v = f.t();
+          } else if constexpr (std::is_same_v<V, double>) {
+            v = f.d();
+          } else if constexpr (std::is_same_v<V, std::int64_t>) {
+            v = f.i();
+          } else if constexpr (std::is_same_v<V, std::uint32_t>) {
+            v = f.u32();
+          } else {
+            v = f.u();
+          }
+        },
+        c.field);
+  }
+  return f.ok();
+}
+
+// If `tag` is table t's, parses the line into rec (an error message in *why when it is malformed).
+template <class Row>
+bool read_if_tag(const Table<Row>& t, std::string_view tag, Fields& f, Recording& rec, std::string* why) {
+  if (tag != t.tag) return false;
+  if (f.size() != t.columns.size() + 1) {
+    *why = std::string(t.tag) + " line has " + std::to_string(f.size() - 1) + " fields";
+    return true;
+  }
+  Row r;
+  if (!parse_row(t, f, r)) {
+    *why = std::string("malformed ") + t.tag + " line";
+    return true;
+  }
+  (rec.*t.rows).push_back(std::move(r));
+  return true;
+}
+
 }  // namespace
 
 std::optional<RecordWriter> RecordWriter::open(const std::string& path, const RecordHeader& header,
@@ -155,12 +314,7 @@ std::optional<RecordWriter> RecordWriter::open(const std::string& path, const Re
   w.line("# robot " + header.robot);
   w.line("# started_realtime_ns " + std::to_string(header.started_realtime_ns));
   w.line("# started_monotonic_ns " + std::to_string(header.started_monotonic_ns));
-  w.line(std::string("#columns MS ") + kColumnsMS);
-  w.line(std::string("#columns MC ") + kColumnsMC);
-  w.line(std::string("#columns JC ") + kColumnsJC);
-  w.line(std::string("#columns SS ") + kColumnsSS);
-  w.line(std::string("#columns FE ") + kColumnsFE);
-  w.line(std::string("#columns LS ") + kColumnsLS);
+  std::apply([&](const auto&... t) { (w.line(columns_line(t)), ...); }, kTables);
   w.lines_ = 0;
   if (!w.ok_) {
     if (error) *error = "cannot write the header of " + path;
@@ -188,15 +342,30 @@ bool RecordWriter::flush() {
   return ok_;
 }
 
+// The rows of each message, field for field (a line per motor or joint for the arrays).
 bool RecordWriter::write(const focrt_msg_MotorStates& s, std::int64_t recv_ns) {
   for (std::uint32_t k = 0; k < s.motors._length; ++k) {
     const auto& m = s.motors._buffer[k];
-    Line l("MS");
-    l.i(recv_ns).u(s.seq).i(s.sample_time_ns).i(s.publish_time_ns).i(s.dds_publish_time_ns).u(k).u(m.id);
-    l.t(m.joint_name).u(m.mode).u(m.fault).u(m.stale ? 1 : 0);
-    l.d(m.position_rad).d(m.velocity_rad_s).d(m.torque_Nm).d(m.q_current_A).d(m.d_current_A).d(m.voltage_V);
-    l.d(m.motor_temp_C).d(m.board_temp_C);
-    if (!line(l.str())) return false;
+    const MotorStateRow r{recv_ns,
+                          s.seq,
+                          s.sample_time_ns,
+                          s.publish_time_ns,
+                          s.dds_publish_time_ns,
+                          k,
+                          m.id,
+                          m.joint_name,
+                          m.mode,
+                          m.fault,
+                          m.stale ? 1u : 0u,
+                          m.position_rad,
+                          m.velocity_rad_s,
+                          m.torque_Nm,
+                          m.q_current_A,
+                          m.d_current_A,
+                          m.voltage_V,
+                          m.motor_temp_C,
+                          m.board_temp_C};
+    if (!line(format_row(r))) return false;
   }
   return ok_;
 }
@@ -204,17 +373,25 @@ bool RecordWriter::write(const focrt_msg_MotorStates& s, std::int64_t recv_ns) {
 bool RecordWriter::write(const focrt_msg_MotorCommands& s, std::int64_t recv_ns) {
   for (std::uint32_t k = 0; k < s.motors._length; ++k) {
     const auto& m = s.motors._buffer[k];
-    Line l("MC");
-    l.i(recv_ns)
-        .u(s.seq)
-        .u(s.source_seq)
-        .i(s.source_sample_time_ns)
-        .i(s.publish_time_ns)
-        .i(s.dds_publish_time_ns);
-    l.u(k).u(m.id).u(m.mode).u(m.limited ? 1 : 0);
-    l.d(m.position_rad).d(m.velocity_rad_s).d(m.feedforward_torque_Nm).d(m.kp_scale).d(m.kd_scale);
-    l.d(m.max_torque_Nm).d(m.q_current_A).d(m.d_current_A);
-    if (!line(l.str())) return false;
+    const MotorCommandRow r{recv_ns,
+                            s.seq,
+                            s.source_seq,
+                            s.source_sample_time_ns,
+                            s.publish_time_ns,
+                            s.dds_publish_time_ns,
+                            k,
+                            m.id,
+                            m.mode,
+                            m.limited ? 1u : 0u,
+                            m.position_rad,
+                            m.velocity_rad_s,
+                            m.feedforward_torque_Nm,
+                            m.kp_scale,
+                            m.kd_scale,
+                            m.max_torque_Nm,
+                            m.q_current_A,
+                            m.d_current_A};
+    if (!line(format_row(r))) return false;
   }
   return ok_;
 }
@@ -222,50 +399,77 @@ bool RecordWriter::write(const focrt_msg_MotorCommands& s, std::int64_t recv_ns)
 bool RecordWriter::write(const focrt_msg_JointCommands& s, std::int64_t recv_ns) {
   for (std::uint32_t k = 0; k < s.joints._length; ++k) {
     const auto& j = s.joints._buffer[k];
-    Line l("JC");
-    l.i(recv_ns)
-        .u(s.seq)
-        .u(s.source_seq)
-        .i(s.source_sample_time_ns)
-        .i(s.publish_time_ns)
-        .i(s.dds_publish_time_ns);
-    l.u(k).u(j.motor_id).t(j.joint_name).u(j.mode);
-    l.d(j.position_rad).d(j.velocity_rad_s).d(j.feedforward_torque_Nm).d(j.kp_scale).d(j.kd_scale);
-    l.d(j.max_torque_Nm);
-    if (!line(l.str())) return false;
+    const JointCommandRow r{recv_ns,
+                            s.seq,
+                            s.source_seq,
+                            s.source_sample_time_ns,
+                            s.publish_time_ns,
+                            s.dds_publish_time_ns,
+                            k,
+                            j.motor_id,
+                            j.joint_name,
+                            j.mode,
+                            j.position_rad,
+                            j.velocity_rad_s,
+                            j.feedforward_torque_Nm,
+                            j.kp_scale,
+                            j.kd_scale,
+                            j.max_torque_Nm};
+    if (!line(format_row(r))) return false;
   }
   return ok_;
 }
 
 bool RecordWriter::write(const focrt_msg_SupervisorStatus& s, std::int64_t recv_ns) {
-  Line l("SS");
-  l.i(recv_ns).u(s.seq).i(s.publish_time_ns).i(s.dds_publish_time_ns).u(s.state).u(s.safe_action);
-  l.u(s.fault_reason).u(s.faulted_motor_id).u(s.fault_code).i(s.fault_time_ns).i(s.last_heartbeat_age_ns);
-  l.u(s.commands_limited).u(s.setpoints_vetted).u(s.setpoints_clamped).u(s.setpoints_rejected);
-  l.u(s.last_setpoint_clamp_motor_id).u(s.last_setpoint_clamp_field);
-  l.d(s.last_setpoint_clamp_requested).d(s.last_setpoint_clamp_applied);
-  return line(l.str());
+  const SupervisorStatusRow r{recv_ns,
+                              s.seq,
+                              s.publish_time_ns,
+                              s.dds_publish_time_ns,
+                              s.state,
+                              s.safe_action,
+                              s.fault_reason,
+                              s.faulted_motor_id,
+                              s.fault_code,
+                              s.fault_time_ns,
+                              s.last_heartbeat_age_ns,
+                              s.commands_limited,
+                              s.setpoints_vetted,
+                              s.setpoints_clamped,
+                              s.setpoints_rejected,
+                              s.last_setpoint_clamp_motor_id,
+                              s.last_setpoint_clamp_field,
+                              s.last_setpoint_clamp_requested,
+                              s.last_setpoint_clamp_applied};
+  return line(format_row(r));
 }
 
 bool RecordWriter::write(const focrt_msg_FaultEvent& s, std::int64_t recv_ns) {
-  Line l("FE");
-  l.i(recv_ns).u(s.seq).i(s.time_ns).i(s.dds_publish_time_ns).u(s.source).u(s.motor_id).u(s.fault_code);
-  l.u(s.fault_reason).u(s.supervisor_state).t(s.description);
-  return line(l.str());
+  const FaultEventRow r{recv_ns,    s.seq,        s.time_ns,      s.dds_publish_time_ns, s.source,
+                        s.motor_id, s.fault_code, s.fault_reason, s.supervisor_state,    s.description};
+  return line(format_row(r));
 }
 
 bool RecordWriter::write(const focrt_msg_LoopStats& s, std::int64_t recv_ns) {
-  Line l("LS");
-  l.i(recv_ns).t(s.process).u(s.pid).u(s.seq).i(s.publish_time_ns).i(s.dds_publish_time_ns).i(s.period_ns);
-  l.u(s.cycles)
-      .u(s.overruns)
-      .u(s.missed_periods)
-      .u(s.deadline_misses)
-      .u(s.dropped_samples)
-      .u(s.realtime ? 1 : 0);
-  l.i(s.wake_latency.p50_ns).i(s.wake_latency.p99_ns).i(s.wake_latency.max_ns);
-  l.i(s.cycle_time.p50_ns).i(s.cycle_time.p99_ns).i(s.cycle_time.max_ns);
-  return line(l.str());
+  const LoopStatsRow r{recv_ns,
+                       s.process,
+                       s.pid,
+                       s.seq,
+                       s.publish_time_ns,
+                       s.dds_publish_time_ns,
+                       s.period_ns,
+                       s.cycles,
+                       s.overruns,
+                       s.missed_periods,
+                       s.deadline_misses,
+                       s.dropped_samples,
+                       s.realtime ? 1u : 0u,
+                       s.wake_latency.p50_ns,
+                       s.wake_latency.p99_ns,
+                       s.wake_latency.max_ns,
+                       s.cycle_time.p50_ns,
+                       s.cycle_time.p99_ns,
+                       s.cycle_time.max_ns};
+  return line(format_row(r));
 }
 
 std::optional<Recording> read_recording(const std::string& path, std::string* error) {
@@ -305,141 +509,11 @@ std::optional<Recording> read_recording(const std::string& path, std::string* er
     }
     Fields f(split(text));
     const std::string_view tag = std::string_view(text).substr(0, text.find(','));
-    auto expect = [&](const char* cols) { return f.size() == count_columns(cols) + 1; };
-    if (tag == "MS") {
-      if (!expect(kColumnsMS)) return fail("MS line has " + std::to_string(f.size() - 1) + " fields");
-      MotorStateRow r;
-      r.recv_ns = f.i();
-      r.seq = f.u();
-      r.sample_time_ns = f.i();
-      r.publish_time_ns = f.i();
-      r.dds_publish_time_ns = f.i();
-      r.index = f.u32();
-      r.id = f.u32();
-      r.joint_name = f.t();
-      r.mode = f.u32();
-      r.fault = f.u32();
-      r.stale = f.u32();
-      r.position_rad = f.d();
-      r.velocity_rad_s = f.d();
-      r.torque_Nm = f.d();
-      r.q_current_A = f.d();
-      r.d_current_A = f.d();
-      r.voltage_V = f.d();
-      r.motor_temp_C = f.d();
-      r.board_temp_C = f.d();
-      if (!f.ok()) return fail("malformed MS line");
-      rec.motor_states.push_back(std::move(r));
-    } else if (tag == "MC") {
-      if (!expect(kColumnsMC)) return fail("MC line has " + std::to_string(f.size() - 1) + " fields");
-      MotorCommandRow r;
-      r.recv_ns = f.i();
-      r.seq = f.u();
-      r.source_seq = f.u();
-      r.source_sample_time_ns = f.i();
-      r.publish_time_ns = f.i();
-      r.dds_publish_time_ns = f.i();
-      r.index = f.u32();
-      r.id = f.u32();
-      r.mode = f.u32();
-      r.limited = f.u32();
-      r.position_rad = f.d();
-      r.velocity_rad_s = f.d();
-      r.feedforward_torque_Nm = f.d();
-      r.kp_scale = f.d();
-      r.kd_scale = f.d();
-      r.max_torque_Nm = f.d();
-      r.q_current_A = f.d();
-      r.d_current_A = f.d();
-      if (!f.ok()) return fail("malformed MC line");
-      rec.motor_commands.push_back(r);
-    } else if (tag == "JC") {
-      if (!expect(kColumnsJC)) return fail("JC line has " + std::to_string(f.size() - 1) + " fields");
-      JointCommandRow r;
-      r.recv_ns = f.i();
-      r.seq = f.u();
-      r.source_seq = f.u();
-      r.source_sample_time_ns = f.i();
-      r.publish_time_ns = f.i();
-      r.dds_publish_time_ns = f.i();
-      r.index = f.u32();
-      r.motor_id = f.u32();
-      r.joint_name = f.t();
-      r.mode = f.u32();
-      r.position_rad = f.d();
-      r.velocity_rad_s = f.d();
-      r.feedforward_torque_Nm = f.d();
-      r.kp_scale = f.d();
-      r.kd_scale = f.d();
-      r.max_torque_Nm = f.d();
-      if (!f.ok()) return fail("malformed JC line");
-      rec.joint_commands.push_back(std::move(r));
-    } else if (tag == "SS") {
-      if (!expect(kColumnsSS)) return fail("SS line has " + std::to_string(f.size() - 1) + " fields");
-      SupervisorStatusRow r;
-      r.recv_ns = f.i();
-      r.seq = f.u();
-      r.publish_time_ns = f.i();
-      r.dds_publish_time_ns = f.i();
-      r.state = f.u32();
-      r.safe_action = f.u32();
-      r.fault_reason = f.u32();
-      r.faulted_motor_id = f.u32();
-      r.fault_code = f.u32();
-      r.fault_time_ns = f.i();
-      r.last_heartbeat_age_ns = f.i();
-      r.commands_limited = f.u();
-      r.setpoints_vetted = f.u();
-      r.setpoints_clamped = f.u();
-      r.setpoints_rejected = f.u();
-      r.last_setpoint_clamp_motor_id = f.u32();
-      r.last_setpoint_clamp_field = f.u32();
-      r.last_setpoint_clamp_requested = f.d();
-      r.last_setpoint_clamp_applied = f.d();
-      if (!f.ok()) return fail("malformed SS line");
-      rec.supervisor_status.push_back(r);
-    } else if (tag == "FE") {
-      if (!expect(kColumnsFE)) return fail("FE line has " + std::to_string(f.size() - 1) + " fields");
-      FaultEventRow r;
-      r.recv_ns = f.i();
-      r.seq = f.u();
-      r.time_ns = f.i();
-      r.dds_publish_time_ns = f.i();
-      r.source = f.u32();
-      r.motor_id = f.u32();
-      r.fault_code = f.u32();
-      r.fault_reason = f.u32();
-      r.supervisor_state = f.u32();
-      r.description = f.t();
-      if (!f.ok()) return fail("malformed FE line");
-      rec.faults.push_back(std::move(r));
-    } else if (tag == "LS") {
-      if (!expect(kColumnsLS)) return fail("LS line has " + std::to_string(f.size() - 1) + " fields");
-      LoopStatsRow r;
-      r.recv_ns = f.i();
-      r.process = f.t();
-      r.pid = f.u32();
-      r.seq = f.u();
-      r.publish_time_ns = f.i();
-      r.dds_publish_time_ns = f.i();
-      r.period_ns = f.i();
-      r.cycles = f.u();
-      r.overruns = f.u();
-      r.missed_periods = f.u();
-      r.deadline_misses = f.u();
-      r.dropped_samples = f.u();
-      r.realtime = f.u32();
-      r.wake_p50_ns = f.i();
-      r.wake_p99_ns = f.i();
-      r.wake_max_ns = f.i();
-      r.cycle_p50_ns = f.i();
-      r.cycle_p99_ns = f.i();
-      r.cycle_max_ns = f.i();
-      if (!f.ok()) return fail("malformed LS line");
-      rec.loop_stats.push_back(std::move(r));
-    } else {
-      return fail("unknown record tag '" + std::string(tag) + "'");
-    }
+    std::string why;
+    const bool known =
+        std::apply([&](const auto&... t) { return (read_if_tag(t, tag, f, rec, &why) || ...); }, kTables);
+    if (!known) return fail("unknown record tag '" + std::string(tag) + "'");
+    if (!why.empty()) return fail(why);
   }
   if (line_no == 0) return fail("empty file");
   return rec;

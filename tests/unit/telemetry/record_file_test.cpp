@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "focrt/telemetry/record_file.hpp"
 
@@ -231,4 +233,80 @@ TEST(RecordFile, VersionOneFileWithoutTheSetpointColumnsIsRejected) {
   std::string error;
   EXPECT_FALSE(ft::read_recording(f.path, &error).has_value());
   EXPECT_NE(error.find("version 1"), std::string::npos) << error;
+}
+
+// The file read as plain text, without read_recording: every data line has as many fields as its tag's
+// #columns line names, and a value set in the message stands in the column of its name (awk and
+// spreadsheet users find columns by these names).
+TEST(RecordFile, ColumnsLinesNameTheFieldsOfEveryDataLine) {
+  TempFile f("columns");
+  focrt_msg_MotorState motors[1] = {};
+  motors[0].id = 7;
+  motors[0].fault = 35;
+  motors[0].board_temp_C = 61.5;
+  focrt_msg_MotorStates ms{};
+  ms.seq = 99;
+  ms.motors = {1, 1, motors, false};
+  focrt_msg_LoopStats ls{};
+  std::snprintf(ls.process, sizeof ls.process, "focrt-supervisor");
+  ls.deadline_misses = 4;
+  ls.cycle_time.p99_ns = 12'345;
+  {
+    auto w = ft::RecordWriter::open(f.path, ft::RecordHeader{});
+    ASSERT_TRUE(w.has_value());
+    ASSERT_TRUE(w->write(ms, 1000));
+    ASSERT_TRUE(w->write(ls, 2000));
+  }
+  auto split = [](const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (const char c : s) {
+      if (c == sep) {
+        out.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    out.push_back(cur);
+    return out;
+  };
+  std::map<std::string, std::vector<std::string>> columns;  // tag -> names
+  std::map<std::string, std::vector<std::string>> data;     // tag -> fields of its one line
+  std::ifstream in(f.path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#columns ", 0) == 0) {
+      auto names = split(line.substr(9), ' ');
+      const std::string tag = names.front();
+      names.erase(names.begin());
+      columns[tag] = names;
+    } else if (!line.empty() && line[0] != '#') {
+      auto fields = split(line, ',');
+      const std::string tag = fields.front();
+      fields.erase(fields.begin());
+      data[tag] = fields;
+    }
+  }
+  for (const char* tag : {"MS", "MC", "JC", "SS", "FE", "LS"}) {
+    ASSERT_EQ(columns.count(tag), 1u) << tag;
+    EXPECT_EQ(columns[tag].front(), "recv_ns") << tag;
+  }
+  auto value = [&](const std::string& tag, const std::string& name) -> std::string {
+    const auto& names = columns[tag];
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (names[k] == name) return k < data[tag].size() ? data[tag][k] : "<missing>";
+    }
+    return "<no column " + name + ">";
+  };
+  ASSERT_EQ(data["MS"].size(), columns["MS"].size());
+  ASSERT_EQ(data["LS"].size(), columns["LS"].size());
+  EXPECT_EQ(value("MS", "recv_ns"), "1000");
+  EXPECT_EQ(value("MS", "seq"), "99");
+  EXPECT_EQ(value("MS", "id"), "7");
+  EXPECT_EQ(value("MS", "fault"), "35");
+  EXPECT_EQ(value("MS", "board_temp_C"), "61.5");
+  EXPECT_EQ(value("LS", "recv_ns"), "2000");
+  EXPECT_EQ(value("LS", "process"), "focrt-supervisor");
+  EXPECT_EQ(value("LS", "deadline_misses"), "4");
+  EXPECT_EQ(value("LS", "cycle_p99_ns"), "12345");
 }
