@@ -9,14 +9,18 @@
 #include <numbers>
 #include <regex>
 
+#include "can_transport_ports.hpp"
 #include "focrt/can/sim_bus.hpp"
 #include "focrt/interfaces/diagnostic.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/protocol/can_id.hpp"
 #include "focrt/protocol/client.hpp"
 #include "focrt/sim/sim_truth.hpp"
 #include "focrt/test/stack_fixture.hpp"
+#include "motor_sim_ports.hpp"
+#include "supervisor_ports.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ipc = focrt::ipc;
@@ -47,7 +51,7 @@ class StackTest : public ::testing::Test {
     launch_.emplace(path, log_dir_);
     ASSERT_TRUE(launch_->started());
     ASSERT_TRUE(launch_->wait_started(processes)) << launch_->stderr_text();
-    auto st = ipc::Subscriber<fi::SupervisorStatus>::create(robot, {4, 1});
+    auto st = ipc::subscribe_to(robot, focrt::supervisor_ports::kSupervisorStatus, {4, 1});
     ASSERT_TRUE(st.ok());
     fi::SupervisorStatus s{};
     const bool running = poll_until(
@@ -111,7 +115,7 @@ Tolerance derive_leg_tolerance() {
 // ---------------------------------------------------------------------------------------------------------
 TEST_F(StackTest, LegTracksItsFootTrajectoryWithinTheToleranceFromStiffnessAndLoad) {
   TempDeployment dep("sim_leg.yaml", test_tuning);
-  auto truth = ipc::Subscriber<focrt::sim::SimTruth>::create("leg", {256, 0});
+  auto truth = ipc::subscribe_to("leg", focrt::motor_sim_ports::kSimTruth, {256, 0});
   ASSERT_TRUE(truth.ok());
   launch_and_wait_running(dep.path, 4, "leg");
   // The start-up move (1 s) and one more second of settling, then 6 s = three revolutions.
@@ -154,7 +158,7 @@ TEST_F(StackTest, LegTracksItsFootTrajectoryWithinTheToleranceFromStiffnessAndLo
 
 TEST_F(StackTest, ControllerKilledSupervisorCommandsTheSafeActionWithinTwentyCycles) {
   TempDeployment dep("sim_leg.yaml", test_tuning);  // safe_action: damp, damping_kd_scale 1
-  auto cmds = ipc::Subscriber<fi::MotorCommands>::create("leg", {256, 0});
+  auto cmds = ipc::subscribe_to("leg", focrt::supervisor_ports::kMotorCommands, {256, 0});
   ASSERT_TRUE(cmds.ok());
   launch_and_wait_running(dep.path, 4, "leg");
   std::this_thread::sleep_for(500ms);
@@ -183,7 +187,7 @@ TEST_F(StackTest, ControllerKilledSupervisorCommandsTheSafeActionWithinTwentyCyc
       static_cast<unsigned long long>(last_vetted), static_cast<unsigned long long>(first_safe),
       static_cast<unsigned long long>(cycles));
   EXPECT_LE(cycles * kPeriodNs, 20'000'000);
-  auto st = ipc::Subscriber<fi::SupervisorStatus>::create("leg", {4, 1});
+  auto st = ipc::subscribe_to("leg", focrt::supervisor_ports::kSupervisorStatus, {4, 1});
   fi::SupervisorStatus s{};
   ASSERT_TRUE(poll_until([&] { return st->take_latest(s) > 0; }, 2s));
   EXPECT_EQ(s.fault_reason, fi::FaultReason::kHeartbeatTimeout);
@@ -212,8 +216,8 @@ std::int64_t wait_all_timed_out(ipc::Subscriber<fi::MotorStates>& states, std::c
 
 TEST_F(StackTest, SupervisorKilledEveryMotorStopsThroughTheFirmwareWatchdog) {
   TempDeployment dep("sim_leg.yaml", test_tuning);  // supervisor.command_timeout_s 0.05, sent per command
-  auto cmds = ipc::Subscriber<fi::MotorCommands>::create("leg", {256, 0});
-  auto states = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0});
+  auto cmds = ipc::subscribe_to("leg", focrt::supervisor_ports::kMotorCommands, {256, 0});
+  auto states = ipc::subscribe_to("leg", focrt::can_transport_ports::kMotorStates, {256, 0});
   ASSERT_TRUE(cmds.ok() && states.ok());
   launch_and_wait_running(dep.path, 4, "leg");
   std::this_thread::sleep_for(500ms);
@@ -238,8 +242,8 @@ TEST_F(StackTest, SupervisorKilledEveryMotorStopsThroughTheFirmwareWatchdog) {
 
 TEST_F(StackTest, TransportKilledEveryMotorStopsThroughTheFirmwareWatchdog) {
   TempDeployment dep("sim_leg.yaml", test_tuning);
-  auto cmds = ipc::Subscriber<fi::MotorCommands>::create("leg", {256, 0});
-  auto states = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0});
+  auto cmds = ipc::subscribe_to("leg", focrt::supervisor_ports::kMotorCommands, {256, 0});
+  auto states = ipc::subscribe_to("leg", focrt::can_transport_ports::kMotorStates, {256, 0});
   ASSERT_TRUE(cmds.ok() && states.ok());
   launch_and_wait_running(dep.path, 4, "leg");
   std::this_thread::sleep_for(500ms);
@@ -304,8 +308,9 @@ TEST_F(StackTest, MotorReportingAFaultPutsTheSupervisorInSafeNamingMotorAndCode)
   launch_and_wait_running(dep.path, 4, "leg");
   // Inject a real firmware fault through the transport's diagnostic proxy: a fault temperature below the
   // winding's present temperature makes motor 2's firmware latch over-temperature (moteus fault 38).
-  auto req = ipc::Publisher<fi::DiagnosticRequest>::create("leg");
-  auto rep = ipc::Subscriber<fi::DiagnosticReply>::create("leg", {8, 0});
+  auto req =
+      ipc::create_publisher("leg", focrt::supervisor_ports::kDiagnosticRequest);  // as the supervisor does
+  auto rep = ipc::subscribe_to("leg", focrt::can_transport_ports::kDiagnosticReply, {8, 0});
   ASSERT_TRUE(req.ok() && rep.ok());
   std::uint64_t seq = 1000;
   for (const char* line : {"conf set servo.derate_temperature 5", "conf set servo.fault_temperature 10"}) {
@@ -326,7 +331,7 @@ TEST_F(StackTest, MotorReportingAFaultPutsTheSupervisorInSafeNamingMotorAndCode)
         2s));
     EXPECT_EQ(reply.ok, 1) << std::string(reply.text_view());
   }
-  auto st = ipc::Subscriber<fi::SupervisorStatus>::create("leg", {4, 1});
+  auto st = ipc::subscribe_to("leg", focrt::supervisor_ports::kSupervisorStatus, {4, 1});
   fi::SupervisorStatus s{};
   ASSERT_TRUE(poll_until(
       [&] {
@@ -382,7 +387,7 @@ class StackSigkillTest : public StackTest {
   AfterKill kill_while_publishing(const std::string& victim) {
     AfterKill r;
     TempDeployment dep("sim_leg.yaml", test_tuning);
-    auto states = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0});
+    auto states = ipc::subscribe_to("leg", focrt::can_transport_ports::kMotorStates, {256, 0});
     EXPECT_TRUE(states.ok());
     launch_and_wait_running(dep.path, 4, "leg");
     if (HasFatalFailure()) return r;

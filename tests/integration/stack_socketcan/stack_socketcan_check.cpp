@@ -22,10 +22,13 @@
 #include <thread>
 #include <vector>
 
+#include "can_transport_ports.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/observer_ring.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/rt/clock.hpp"
+#include "supervisor_ports.hpp"
 
 namespace {
 
@@ -118,8 +121,8 @@ int main(int argc, char** argv) {
     joints.push_back(j);
   }
 
-  focrt::ipc::ObserverReader<fi::MotorStates> states(d->robot);
-  focrt::ipc::ObserverReader<fi::SupervisorStatus> status(d->robot, "", 1);
+  auto states = focrt::ipc::observe(d->robot, focrt::can_transport_ports::kMotorStates);
+  auto status = focrt::ipc::observe(d->robot, focrt::supervisor_ports::kSupervisorStatus, 1);
   fi::MotorStates s{};
   fi::SupervisorStatus sup{};
   bool have_sup = false;

@@ -50,7 +50,7 @@ add_dependencies(test_telemetry_dds telemetry_subscriber ros2_joint_state_reader
 # The real focrt-telemetry process between iceoryx (its own RouDi) and DDS.
 if(TARGET focrt-telemetry)
   add_executable(shm_motor_states_publisher shm_motor_states_publisher.cpp)
-  target_link_libraries(shm_motor_states_publisher PRIVATE focrt::ipc)
+  target_link_libraries(shm_motor_states_publisher PRIVATE focrt::ipc focrt::can_transport_ports)
   focrt_add_gtest(NAME test_telemetry_process LABEL integration RUN_SERIAL TIMEOUT 120
     SOURCES telemetry_process_test.cpp
     LIBS focrt::ipc focrt::test_support)
@@ -77,6 +77,8 @@ if(TARGET focrt-telemetry AND TARGET focrt-motor-sim AND TARGET focrt-can-transp
   focrt_add_gtest(NAME test_telemetry_setpoints LABEL integration RUN_SERIAL TIMEOUT 120
     SOURCES telemetry_setpoints_test.cpp
     LIBS focrt::telemetry focrt::stack_tools focrt::ipc focrt::test_support)
+  target_link_libraries(test_telemetry_setpoints PRIVATE focrt::can_transport_ports focrt::supervisor_ports
+                        focrt::telemetry_ports)
   target_compile_definitions(test_telemetry_setpoints PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     FOCRT_CLI="$<TARGET_FILE:focrt>" FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
   add_dependencies(test_telemetry_setpoints focrt focrt-supervisor focrt-impedance focrt-motor-sim

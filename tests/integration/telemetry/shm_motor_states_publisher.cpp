@@ -10,7 +10,9 @@
 #include <cstdlib>
 #include <string>
 
+#include "can_transport_ports.hpp"
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/ipc/runtime.hpp"
 
 namespace fi = focrt::interfaces;
@@ -34,7 +36,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", s.message().c_str());
     return 3;
   }
-  auto pub = focrt::ipc::Publisher<fi::MotorStates>::create(robot);
+  // Stands in for focrt-can-transport.
+  auto pub = focrt::ipc::create_publisher(robot, focrt::can_transport_ports::kMotorStates);
   if (!pub) return 3;
   std::int64_t t = now_ns();
   int failures = 0;

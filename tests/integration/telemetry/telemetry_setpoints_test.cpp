@@ -17,14 +17,18 @@
 #include <regex>
 #include <thread>
 
+#include "can_transport_ports.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/telemetry/endpoint.hpp"
 #include "focrt/telemetry/participant.hpp"
 #include "focrt/telemetry/qos.hpp"
 #include "focrt/telemetry/topics.hpp"
 #include "focrt/test/stack_fixture.hpp"
+#include "supervisor_ports.hpp"
+#include "telemetry_ports.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ft = focrt::telemetry;
@@ -187,7 +191,7 @@ class SetpointTest : public ::testing::Test {
     launch_.emplace(path, log_dir_);
     ASSERT_TRUE(launch_->started());
     ASSERT_TRUE(launch_->wait_started(5)) << launch_->stderr_text();
-    status_ = ipc::Subscriber<fi::SupervisorStatus>::create("leg", {4, 1}).value();
+    status_ = ipc::subscribe_to("leg", focrt::supervisor_ports::kSupervisorStatus, {4, 1}).value();
     fi::SupervisorStatus s{};
     const bool running = poll_until(
         [&] {
@@ -274,10 +278,9 @@ std::string run(const std::string& command) {
 // ---------------------------------------------------------------------------------------------------------
 TEST_F(SetpointTest, SetpointsPublishedWhileTheInputIsDisabledChangeNothing) {
   ASSERT_NO_FATAL_FAILURE(launch(deployment(false, false)));
-  auto raw = ipc::Subscriber<fi::JointSetpoints>::create("leg", {16, 0}).value();
-  auto vetted =
-      ipc::Subscriber<fi::JointSetpoints>::create("leg", {16, 0}, fi::kVettedSetpointsSuffix).value();
-  auto ms = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0}).value();
+  auto raw = ipc::subscribe_to("leg", focrt::telemetry_ports::kJointSetpoints, {16, 0}).value();
+  auto vetted = ipc::subscribe_to("leg", focrt::supervisor_ports::kVettedSetpoints, {16, 0}).value();
+  auto ms = ipc::subscribe_to("leg", focrt::can_transport_ports::kMotorStates, {256, 0}).value();
   SetpointWriter w("leg");
   // No reader exists: the bridge of a disabled deployment creates none.
   EXPECT_FALSE(w.reader_matched(DDS_SECS(2)));
@@ -325,9 +328,8 @@ TEST_F(SetpointTest, SetpointsPublishedWhileTheInputIsDisabledChangeNothing) {
 
 TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpointAndTheRtLoopsAllocateNothing) {
   ASSERT_NO_FATAL_FAILURE(launch(deployment(true, true)));
-  auto ms = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0}).value();
-  auto vetted =
-      ipc::Subscriber<fi::JointSetpoints>::create("leg", {16, 0}, fi::kVettedSetpointsSuffix).value();
+  auto ms = ipc::subscribe_to("leg", focrt::can_transport_ports::kMotorStates, {256, 0}).value();
+  auto vetted = ipc::subscribe_to("leg", focrt::supervisor_ports::kVettedSetpoints, {16, 0}).value();
   SetpointWriter w("leg");
   ASSERT_TRUE(w.reader_matched(DDS_SECS(5))) << logs();
   // Where the leg is before: on the circle (knee ≈ 1.0–1.8 rad, hip ≈ −0.9…−0.3 rad).
@@ -382,7 +384,7 @@ TEST_F(SetpointTest, EnabledSetpointsMoveTheLegToTheSetpointAndTheRtLoopsAllocat
 
 TEST_F(SetpointTest, OutOfRangeSetpointIsClampedToTheLimitAndReportedBySupervisor) {
   ASSERT_NO_FATAL_FAILURE(launch(deployment(true, true)));
-  auto ms = ipc::Subscriber<fi::MotorStates>::create("leg", {256, 0}).value();
+  auto ms = ipc::subscribe_to("leg", focrt::can_transport_ports::kMotorStates, {256, 0}).value();
   SetpointWriter w("leg");
   ASSERT_TRUE(w.reader_matched(DDS_SECS(5))) << logs();
   // The knee asked 0.5 rad beyond its limit (position_max_rad 2.8), the hip hanging.

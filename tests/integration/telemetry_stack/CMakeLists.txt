@@ -8,6 +8,8 @@ if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-
   focrt_add_gtest(NAME test_telemetry_stack LABEL integration RUN_SERIAL TIMEOUT 90
     SOURCES telemetry_stack_test.cpp
     LIBS focrt::stack_tools focrt::ipc focrt::test_support)
+  target_link_libraries(test_telemetry_stack PRIVATE focrt::can_transport_ports focrt::supervisor_ports
+                        focrt::impedance_ports focrt::motor_sim_ports)
   target_compile_definitions(test_telemetry_stack PRIVATE
     FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     FOCRT_CLI="$<TARGET_FILE:focrt>"
@@ -25,6 +27,7 @@ if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-
     SOURCES joint_units_stack_test.cpp
     LIBS focrt::stack_tools focrt::ipc focrt::telemetry focrt::motor focrt::test_support)
   target_include_directories(test_joint_units_stack SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/libs/sim/include)
+  target_link_libraries(test_joint_units_stack PRIVATE focrt::supervisor_ports focrt::motor_sim_ports)
   target_compile_definitions(test_joint_units_stack PRIVATE
     FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     FOCRT_CLI="$<TARGET_FILE:focrt>"

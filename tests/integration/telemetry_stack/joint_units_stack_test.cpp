@@ -30,6 +30,7 @@
 
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/observer_ring.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/motor/presets.hpp"
 #include "focrt/sim/sim_truth.hpp"
 #include "focrt/telemetry/convert.hpp"
@@ -38,6 +39,8 @@
 #include "focrt/telemetry/qos.hpp"
 #include "focrt/telemetry/topics.hpp"
 #include "focrt/test/stack_fixture.hpp"
+#include "motor_sim_ports.hpp"
+#include "supervisor_ports.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ft = focrt::telemetry;
@@ -312,8 +315,8 @@ TEST(JointUnitsStack, ReversedGearedKneeShowsTheMechanicalJointInEveryConsumer) 
   ASSERT_TRUE(js_reader) << dds_error;
   const std::int64_t wall_minus_mono = ft::realtime_minus_monotonic_ns();
 
-  focrt::ipc::ObserverReader<focrt::sim::SimTruth> truth_ring("leg");
-  focrt::ipc::ObserverReader<fi::SupervisorStatus> status_ring("leg", "", 1);
+  auto truth_ring = focrt::ipc::observe("leg", focrt::motor_sim_ports::kSimTruth);
+  auto status_ring = focrt::ipc::observe("leg", focrt::supervisor_ports::kSupervisorStatus, 1);
   Truth truth;
   std::vector<Measured> dds_samples;
   struct StatusLine {

@@ -10,16 +10,22 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cinttypes>
 #include <cmath>
 #include <cstring>
 #include <numeric>
 
+#include "can_transport_ports.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/rt/latency_histogram.hpp"
 #include "focrt/test/stack_fixture.hpp"
+#include "impedance_ports.hpp"
+#include "motor_sim_ports.hpp"
+#include "supervisor_ports.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ipc = focrt::ipc;
@@ -30,8 +36,12 @@ namespace {
 constexpr int kDomain = 58;  // not the shipped 0, nor another telemetry test's domain
 constexpr std::int64_t kPeriodNs = 1'000'000;
 constexpr std::chrono::milliseconds kWindow{4000};  // one window over which the RT loops are measured
-const std::vector<std::string> kRtProcesses{"focrt-can-transport", "focrt-supervisor", "focrt-impedance",
-                                            "focrt-motor-sim"};
+// The RT processes' LoopStats publications (their ports headers); each is named after its process.
+const std::array kRtLoopStats{&focrt::can_transport_ports::kLoopStats, &focrt::supervisor_ports::kLoopStats,
+                              &focrt::impedance_ports::kLoopStats, &focrt::motor_sim_ports::kLoopStats};
+const std::vector<std::string> kRtProcesses{
+    focrt::can_transport_ports::kProcess, focrt::supervisor_ports::kProcess, focrt::impedance_ports::kProcess,
+    focrt::motor_sim_ports::kProcess};
 
 std::string slurp(const std::string& path) {
   return stack_test::read_file(path);
@@ -128,18 +138,18 @@ struct Window {
 class Observer {
  public:
   explicit Observer(const std::string& robot) {
-    auto s = ipc::Subscriber<fi::MotorStates>::create(robot, {256, 0});
-    auto c = ipc::Subscriber<fi::MotorCommands>::create(robot, {256, 0});
-    auto st = ipc::Subscriber<fi::SupervisorStatus>::create(robot, {64, 1});
+    auto s = ipc::subscribe_to(robot, focrt::can_transport_ports::kMotorStates, {256, 0});
+    auto c = ipc::subscribe_to(robot, focrt::supervisor_ports::kMotorCommands, {256, 0});
+    auto st = ipc::subscribe_to(robot, focrt::supervisor_ports::kSupervisorStatus, {64, 1});
     ok_ = s.ok() && c.ok() && st.ok();
     if (!ok_) return;
     states_sub_.emplace(std::move(*s));
     commands_sub_.emplace(std::move(*c));
     status_sub_.emplace(std::move(*st));
-    for (const auto& p : kRtProcesses) {
-      auto l = ipc::Subscriber<fi::LoopStats>::create(robot, {64, 1}, p);
+    for (const auto* port : kRtLoopStats) {
+      auto l = ipc::subscribe_to(robot, *port, {64, 1});
       ok_ = ok_ && l.ok();
-      if (l.ok()) loops_.emplace_back(p, std::move(*l));
+      if (l.ok()) loops_.emplace_back(std::string(port->suffix), std::move(*l));
     }
     states_.reserve(60000);
     commands_.reserve(60000);
@@ -470,7 +480,7 @@ class TelemetryStack : public ::testing::Test {
     launch_.emplace(dep_->path, log_dir_);
     ASSERT_TRUE(launch_->started());
     ASSERT_TRUE(launch_->wait_started(5)) << launch_->stderr_text();
-    auto st = ipc::Subscriber<fi::SupervisorStatus>::create("quad", {4, 1});
+    auto st = ipc::subscribe_to("quad", focrt::supervisor_ports::kSupervisorStatus, {4, 1});
     ASSERT_TRUE(st.ok());
     fi::SupervisorStatus s{};
     ASSERT_TRUE(stack_test::poll_until(
@@ -632,8 +642,8 @@ TEST_F(TelemetryStack, SubscribersThatStopReadingCostTheRtLoopsNoOverrunsAndNoLa
     std::optional<ipc::Subscriber<fi::MotorStates>> stuck_states;
     std::optional<ipc::Subscriber<fi::MotorCommands>> stuck_commands;
     {
-      auto a = ipc::Subscriber<fi::MotorStates>::create("quad", {256, 0});
-      auto b = ipc::Subscriber<fi::MotorCommands>::create("quad", {256, 0});
+      auto a = ipc::subscribe_to("quad", focrt::can_transport_ports::kMotorStates, {256, 0});
+      auto b = ipc::subscribe_to("quad", focrt::supervisor_ports::kMotorCommands, {256, 0});
       ASSERT_TRUE(a.ok() && b.ok());
       stuck_states.emplace(std::move(*a));
       stuck_commands.emplace(std::move(*b));
@@ -750,8 +760,8 @@ TEST_F(TelemetryStack, KillingTheTelemetryProcessCostsTheRtLoopsNoOverrunsAndNoL
       std::fflush(stdout);
       std::_Exit(1);
     });
-    auto late_states = ipc::Subscriber<fi::MotorStates>::create("quad", {16, 0});
-    auto late_status = ipc::Subscriber<fi::SupervisorStatus>::create("quad", {4, 1});
+    auto late_states = ipc::subscribe_to("quad", focrt::can_transport_ports::kMotorStates, {16, 0});
+    auto late_status = ipc::subscribe_to("quad", focrt::supervisor_ports::kSupervisorStatus, {4, 1});
     answered = true;
     watchdog.join();
     ASSERT_TRUE(late_states.ok() && late_status.ok());

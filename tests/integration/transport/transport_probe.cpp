@@ -12,12 +12,16 @@
 #include <string>
 #include <thread>
 
+#include "can_transport_ports.hpp"
 #include "focrt/interfaces/diagnostic.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/sim/sim_truth.hpp"
+#include "motor_sim_ports.hpp"
+#include "supervisor_ports.hpp"
 
 namespace fi = focrt::interfaces;
 using focrt::rt::now_ns;
@@ -27,15 +31,17 @@ int main(int argc, char** argv) {
   const std::string robot = argv[1];
   const std::string mode = argv[2];
   if (!focrt::ipc::init_runtime("transport-probe-" + std::to_string(getpid()))) return 3;
-  auto states = focrt::ipc::Subscriber<fi::MotorStates>::create(robot, {.queue_capacity = 1});
+  auto states =
+      focrt::ipc::subscribe_to(robot, focrt::can_transport_ports::kMotorStates, {.queue_capacity = 1});
   if (!states) return 3;
   if (mode == "hold" || mode == "watch") {
     const bool hold = mode == "hold";
     const int id = hold ? std::atoi(argv[3]) : 0;
     const double target = hold && argc > 4 ? std::atof(argv[4]) : 0.0;
     const double seconds = std::atof(argv[hold ? 5 : 3]);
-    auto cmds = focrt::ipc::Publisher<fi::MotorCommands>::create(robot);
-    auto truth = focrt::ipc::Subscriber<focrt::sim::SimTruth>::create(robot, {.queue_capacity = 1});
+    // Stands in for the supervisor (the only MotorCommands publisher).
+    auto cmds = focrt::ipc::create_publisher(robot, focrt::supervisor_ports::kMotorCommands);
+    auto truth = focrt::ipc::subscribe_to(robot, focrt::motor_sim_ports::kSimTruth, {.queue_capacity = 1});
     if (!cmds || !truth) return 3;
     focrt::sim::SimTruth last_truth{};
     std::uint64_t truths = 0;
@@ -82,8 +88,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (mode == "diag" && argc > 4) {
-    auto req = focrt::ipc::Publisher<fi::DiagnosticRequest>::create(robot);
-    auto rep = focrt::ipc::Subscriber<fi::DiagnosticReply>::create(robot, {.queue_capacity = 4});
+    auto req = focrt::ipc::create_publisher(robot, focrt::supervisor_ports::kDiagnosticRequest);
+    auto rep =
+        focrt::ipc::subscribe_to(robot, focrt::can_transport_ports::kDiagnosticReply, {.queue_capacity = 4});
     if (!req || !rep) return 3;
     // Wait until the transport has subscribed, then ask.
     const std::int64_t end = now_ns() + 5'000'000'000;
