@@ -5,4 +5,5 @@ focrt_add_gtest(NAME test_ipc_observer_ring LABEL unit SOURCES observer_ring_tes
 focrt_add_gtest(NAME test_ipc_port_graph LABEL unit SOURCES port_graph_test.cpp
                 LIBS focrt::can_transport_ports focrt::supervisor_ports focrt::impedance_ports
                      focrt::motor_sim_ports focrt::telemetry_ports)
-target_compile_definitions(test_ipc_port_graph PRIVATE FOCRT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+target_compile_definitions(test_ipc_port_graph PRIVATE FOCRT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs"
+                           FOCRT_APPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/apps")

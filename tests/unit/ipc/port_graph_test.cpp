@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -219,6 +221,27 @@ TEST(PortGraph, TelemetryObservesEveryLoopStatsPublished) {
           << service(port) << " never reaches DDS";
     }
   }
+}
+
+// The processes create their ports only from their headers: no iceoryx port, observer reader or depth is
+// written out anywhere else in apps/.
+TEST(PortGraph, NoPortIsCreatedInAppsOutsideTheDeclarations) {
+  const std::regex made_here(
+      R"((Subscriber|Publisher)<[^>]*>::create|ObserverReader<[^>]+>\s+\w+\s*[({]|queue_capacity\s*=|history_capacity\s*=)");
+  std::size_t sources = 0;
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(std::string(FOCRT_APPS_SOURCE_DIR))) {
+    const std::string path = entry.path().string();
+    const bool source = path.ends_with(".cpp") || path.ends_with(".hpp");
+    if (!entry.is_regular_file() || !source || path.ends_with("_ports.hpp")) continue;
+    ++sources;
+    std::ifstream in(path);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      EXPECT_FALSE(std::regex_search(line, made_here)) << path << ":" << n << ": " << line;
+    }
+  }
+  EXPECT_GT(sources, 5u);
 }
 
 // ---- the checker catches each fault
