@@ -6,58 +6,21 @@
 #include <string>
 #include <vector>
 
+#include "config_test_util.hpp"
+
 namespace focrt::config {
 namespace {
 
+using test::lines;
+using test::replace;
+using test::where;
+
 // A small valid deployment; tests replace one line to make it bad.
-const std::string kGood = R"(robot: test
-buses:
-  - name: bus0
-    type: sim
-motors:
-  - id: 1
-    bus: bus0
-    joint: a
-  - id: 2
+const std::string kGood = test::kDeploymentHead + R"(  - id: 2
     bus: bus0
     joint: b
     gear_ratio: 2.0
 )";
-
-// 1-based "line:col" of the first occurrence of `needle` in `text`, computed independently of the loader.
-std::string where(const std::string& text, const std::string& needle) {
-  const std::size_t pos = text.find(needle);
-  EXPECT_NE(pos, std::string::npos) << needle;
-  int line = 1, col = 1;
-  for (std::size_t i = 0; i < pos; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(col);
-}
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  text.replace(pos, from.size(), to);
-  return text;
-}
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t end = s.find('\n', start);
-    out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
 
 TEST(Deployment, MinimalDeploymentLoadsWithDefaults) {
   const auto d = load_deployment_from_string(kGood, "good.yaml");

@@ -7,15 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <set>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "config_test_util.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/fw/config.hpp"
 
@@ -196,32 +195,8 @@ TEST(FirmwareSchema, SetStoresTypedValuesOnceInOrder) {
 }
 
 // ---- the deployment's firmware section
-const std::string kDeployment = R"(robot: test
-buses:
-  - name: bus0
-    type: sim
-motors:
-  - id: 1
-    bus: bus0
-    joint: a
-    firmware:
-)";
-
-// 1-based "line:col" of the first occurrence of `needle` in `text`, computed independently of the loader.
-std::string where(const std::string& text, const std::string& needle) {
-  const std::size_t pos = text.find(needle);
-  EXPECT_NE(pos, std::string::npos) << needle;
-  int line = 1, col = 1;
-  for (std::size_t i = 0; i < pos; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(col);
-}
+const std::string kDeployment = test::kDeploymentHead + "    firmware:\n";
+using test::where;
 
 TEST(FirmwareSchema, ValuesTheFirmwareRefusesAreErrorsWithFileLineAndKey) {
   const std::string text = kDeployment +
@@ -296,14 +271,10 @@ TEST(FirmwareSchema, MarkdownHasOneRowPerKeyWithItsTypeDefaultAndRange) {
 }
 
 TEST(FirmwareSchema, FirmwareDocCarriesTheGeneratedTable) {
-  std::ifstream in(std::string(FOCRT_DOCS_DIR) + "/firmware.md");
-  ASSERT_TRUE(in) << "docs/firmware.md is missing";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  EXPECT_NE(ss.str().find(firmware_schema_markdown()), std::string::npos)
-      << "docs/firmware.md is out of date: paste the output of firmware_schema_markdown() "
-         "(test_config_firmware_schema prints it with --gtest_also_run_disabled_tests "
-         "--gtest_filter=*Print*)";
+  test::expect_doc_carries("firmware.md", firmware_schema_markdown(),
+                           "the output of firmware_schema_markdown() (test_config_firmware_schema prints it "
+                           "with --gtest_also_run_disabled_tests "
+                           "--gtest_filter=*Print*)");
 }
 
 TEST(FirmwareSchema, DISABLED_PrintMarkdown) {

@@ -1,10 +1,10 @@
 // Every deployment shipped in config/ loads cleanly, and the documentation lists every key.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
+#include <iostream>
 #include <string>
 
+#include "config_test_util.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/config/schema_doc.hpp"
 
@@ -96,13 +96,10 @@ TEST(ShippedDeployments, SchemaDocumentationListsEveryKeyOnce) {
 }
 
 TEST(ShippedDeployments, HostRuntimeDocCarriesTheGeneratedSchemaTable) {
-  std::ifstream in(std::string(FOCRT_DOCS_DIR) + "/host-runtime.md");
-  ASSERT_TRUE(in) << "docs/host-runtime.md is missing";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  EXPECT_NE(ss.str().find(deployment_schema_markdown()), std::string::npos)
-      << "docs/host-runtime.md is out of date: paste the output of deployment_schema_markdown() "
-         "(tests/unit/config prints it with --gtest_also_run_disabled_tests --gtest_filter=*Print*)";
+  test::expect_doc_carries("host-runtime.md", deployment_schema_markdown(),
+                           "the output of deployment_schema_markdown() (tests/unit/config prints it with "
+                           "--gtest_also_run_disabled_tests "
+                           "--gtest_filter=*Print*)");
 }
 
 TEST(ShippedDeployments, DISABLED_PrintSchemaMarkdown) {
