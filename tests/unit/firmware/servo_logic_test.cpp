@@ -56,9 +56,11 @@ TEST(ServoLogic, ModeAndFaultNumbersAreMoteus) {
   EXPECT_EQ(int(Fault::kMotorDriver), 33);
   EXPECT_EQ(int(Fault::kOverVoltage), 34);
   EXPECT_EQ(int(Fault::kEncoder), 35);
+  EXPECT_EQ(int(Fault::kMotorNotConfigured), 36);
   EXPECT_EQ(int(Fault::kPwmCycleOverrun), 37);
   EXPECT_EQ(int(Fault::kOverTemperature), 38);
   EXPECT_EQ(int(Fault::kUnderVoltage), 40);
+  EXPECT_EQ(int(Fault::kConfigChanged), 41);
   EXPECT_EQ(int(Fault::kTimingViolation), 46);
 }
 
@@ -226,6 +228,95 @@ TEST(ServoLogic, WatchdogExpiryEntersPositionTimeoutAfterTheConfiguredPeriods) {
   EXPECT_EQ(servo.status().mode, Mode::kCurrent);
   servo.isr_step();
   EXPECT_EQ(servo.status().mode, Mode::kPositionTimeout);
+}
+
+ServoCommand<float> of_mode(Mode m) {
+  ServoCommand<float> c;
+  c.mode = m;
+  c.watchdog_timeout_s = std::numeric_limits<float>::quiet_NaN();
+  return c;
+}
+
+// motor.poles 0 is "not configured" (moteus' uncalibrated default): the configuration is accepted, but
+// every driving mode faults 36 with the gates off and no duty written; a stop clears it, brake still works.
+TEST(ServoLogic, DrivingModesFaultWhileTheMotorIsNotConfigured) {
+  ScriptedHal hal;
+  Servo<ScriptedHal> servo(hal);
+  ASSERT_EQ(servo.set_config_value("motor.poles", 0.0f), ConfigSetResult::kOk);
+  for (Mode m : {Mode::kVoltageDq, Mode::kCurrent, Mode::kPosition, Mode::kZeroVelocity}) {
+    servo.command(of_mode(m));
+    for (int i = 0; i < 5; ++i) servo.isr_step();
+    EXPECT_EQ(servo.status().mode, Mode::kFault) << int(m);
+    EXPECT_EQ(servo.status().fault, Fault::kMotorNotConfigured) << int(m);
+    servo.command(of_mode(Mode::kStopped));
+    servo.isr_step();
+    EXPECT_EQ(servo.status().fault, Fault::kNone);
+  }
+  for (Gates g : hal.gate_calls) EXPECT_EQ(g, Gates::kOff);
+  EXPECT_EQ(hal.duty_calls, 0);
+  servo.command(of_mode(Mode::kBrake));
+  servo.isr_step();
+  EXPECT_EQ(servo.status().mode, Mode::kBrake);
+  EXPECT_EQ(hal.last_gates(), Gates::kBrake);
+  // Configured again: the same command drives.
+  servo.command(of_mode(Mode::kStopped));
+  servo.isr_step();
+  ASSERT_EQ(servo.set_config_value("motor.poles", 14.0f), ConfigSetResult::kOk);
+  servo.command(current(1.0f));
+  servo.isr_step();
+  EXPECT_EQ(servo.status().mode, Mode::kCurrent);
+  EXPECT_EQ(hal.last_gates(), Gates::kOn);
+}
+
+// Motor constants the firmware cannot run are never accepted (the schema's ranges), so the servo never
+// holds a configuration with them.
+TEST(ServoLogic, UnusableMotorConstantsAreRefused) {
+  ScriptedHal hal;
+  Servo<ScriptedHal> servo(hal);
+  for (const char* key : {"motor.resistance_ohm", "motor.inductance_H", "motor.Kv", "encoder.cpr"}) {
+    EXPECT_EQ(servo.set_config_value(key, 0.0f), ConfigSetResult::kOutOfRange) << key;
+    EXPECT_EQ(servo.set_config_value(key, -1.0f), ConfigSetResult::kOutOfRange) << key;
+    EXPECT_EQ(servo.set_config_value(key, std::numeric_limits<float>::infinity()),
+              ConfigSetResult::kOutOfRange)
+        << key;
+    EXPECT_EQ(servo.set_config_value(key, std::numeric_limits<float>::quiet_NaN()),
+              ConfigSetResult::kOutOfRange)
+        << key;
+  }
+}
+
+// A new pole count, phase order or encoder offset/resolution while driving would make the electrical angle
+// jump: fault 41 with the gates off, as moteus faults when its position configuration changes under it.
+// A gain change is not such a change (ConfSetOfTheCurrentGainChangesTheRunningLoop).
+TEST(ServoLogic, MotorGeometryChangedWhileDrivingFaults) {
+  const struct {
+    const char* key;
+    float value;
+    Fault expected;
+  } cases[] = {{"motor.poles", 14.0f, Fault::kConfigChanged},
+               {"motor.invert", 1.0f, Fault::kConfigChanged},
+               {"encoder.offset_rev", 0.25f, Fault::kConfigChanged},
+               {"encoder.cpr", 4096.0f, Fault::kConfigChanged},
+               {"motor.poles", 0.0f, Fault::kMotorNotConfigured}};
+  for (const auto& c : cases) {
+    ScriptedHal hal;
+    Servo<ScriptedHal> servo(hal);
+    servo.command(current(1.0f));
+    servo.isr_step();
+    ASSERT_EQ(servo.status().mode, Mode::kCurrent) << c.key;
+    ASSERT_EQ(servo.set_config_value(c.key, c.value), ConfigSetResult::kOk) << c.key;
+    servo.isr_step();
+    EXPECT_EQ(servo.status().mode, Mode::kFault) << c.key;
+    EXPECT_EQ(servo.status().fault, c.expected) << c.key;
+    EXPECT_EQ(hal.last_gates(), Gates::kOff) << c.key;
+  }
+  // The same change while stopped is no fault.
+  ScriptedHal hal;
+  Servo<ScriptedHal> servo(hal);
+  servo.isr_step();
+  ASSERT_EQ(servo.set_config_value("motor.poles", 14.0f), ConfigSetResult::kOk);
+  servo.isr_step();
+  EXPECT_EQ(servo.status().fault, Fault::kNone);
 }
 
 }  // namespace

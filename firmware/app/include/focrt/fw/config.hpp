@@ -175,8 +175,9 @@ struct ServoConfig {
     a->visit(FieldInfo{"encoder.max_speed_rev_s", "rev/s", 1.0f, 2000.0f, false,
                        "fastest real motion; a larger jump between samples is an encoder fault (35)"},
              &encoder_max_speed_rev_s);
-    a->visit(FieldInfo{"motor.poles", "", 2.0f, 100.0f, false,
-                       "magnet poles (an even number: twice the pole pairs)"},
+    a->visit(FieldInfo{"motor.poles", "", 0.0f, 100.0f, false,
+                       "magnet poles (an even number: twice the pole pairs); 0: not configured, a command "
+                       "to a driving mode faults (36)"},
              &motor_poles);
     a->visit(FieldInfo{"motor.invert", "bool", 0.0f, 1.0f, false,
                        "swap phases b and c and negate the encoder (at the HAL boundary)"},

@@ -245,6 +245,13 @@ class Servo {
 
   void apply_derived() {
     const DerivedParams<T>& d = derived_buf_.isr_current();
+    // A new motor or encoder geometry under a driving mode would make the electrical angle jump: fault 41, as
+    // moteus faults when its position configuration changes while it drives (36 if the motor is unusable).
+    const Geometry g{d.pole_pairs, d.invert, d.encoder_offset_rev, d.encoder_cpr};
+    if (is_active(s_.mode) && s_.mode != Mode::kBrake && !(g == geometry_)) {
+      enter_fault(d.motor_configured ? Fault::kConfigChanged : Fault::kMotorNotConfigured);
+    }
+    geometry_ = g;
     const foc::Dq<T> integ{current_loop_.pi_d().integrator(), current_loop_.pi_q().integrator()};
     current_loop_.configure(d.current_loop);
     current_loop_.reset(integ);  // a gain change is bumpless
@@ -274,11 +281,17 @@ class Servo {
     if (s_.mode == Mode::kFault || s_.mode == Mode::kPositionTimeout) return;
     const Mode prev = s_.mode;
     switch (cmd.mode) {
-      case Mode::kBrake:
       case Mode::kVoltageDq:
       case Mode::kCurrent:
       case Mode::kPosition:
       case Mode::kZeroVelocity:
+        if (!d.motor_configured) {  // as moteus: no drive without pole pairs and motor constants
+          enter_fault(Fault::kMotorNotConfigured);
+          return;
+        }
+        s_.mode = cmd.mode;
+        break;
+      case Mode::kBrake:
         s_.mode = cmd.mode;
         break;
       default:
@@ -451,6 +464,14 @@ class Servo {
   control::PeakCurrentConfig<T> peak_cfg_{};
 
   // ISR state.
+  struct Geometry {  // what the electrical angle is computed from
+    int pole_pairs = 0;
+    bool invert = false;
+    T encoder_offset_rev = T(0);
+    std::uint32_t encoder_cpr = 0;
+    bool operator==(const Geometry&) const = default;
+  };
+  Geometry geometry_{};  // of the derived values applied last
   foc::CurrentLoop<T> current_loop_{};
   foc::FieldWeakening<T> fw_{};
   control::EncoderPll<T> pll_{};
