@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,7 @@
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/robot/config_push.hpp"
 #include "focrt/robot/supervisor.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
@@ -43,6 +45,42 @@ namespace {
 
 constexpr const char* kName = focrt::supervisor_ports::kProcess;
 using namespace focrt;
+
+// The configuration push's view of this process's ports (supervisor_ports.hpp).
+class PushPorts final : public robot::ConfigPushPorts {
+ public:
+  using PublishCommands = std::function<void(const interfaces::MotorCommands&, std::int64_t)>;
+  using PublishStatus = std::function<void(std::int64_t)>;
+  PushPorts(ipc::Subscriber<interfaces::MotorStates>& states,
+            ipc::Subscriber<interfaces::JointCommands>& cmds,
+            ipc::Subscriber<interfaces::DiagnosticReply>& replies,
+            ipc::Publisher<interfaces::DiagnosticRequest>& requests, PublishCommands publish_commands,
+            PublishStatus publish_status)
+      : states_(states),
+        cmds_(cmds),
+        replies_(replies),
+        requests_(requests),
+        publish_commands_(std::move(publish_commands)),
+        publish_status_(std::move(publish_status)) {}
+
+  bool take_states(interfaces::MotorStates& out) override { return states_.take_latest(out) > 0; }
+  void drop_joint_commands() override { cmds_.take_latest(dropped_); }
+  void publish_commands(const interfaces::MotorCommands& c, std::int64_t now) override {
+    publish_commands_(c, now);
+  }
+  void publish_status(std::int64_t now) override { publish_status_(now); }
+  bool take_reply(interfaces::DiagnosticReply& out) override { return replies_.take(out); }
+  void send_request(const interfaces::DiagnosticRequest& r) override { requests_.publish(r); }
+
+ private:
+  ipc::Subscriber<interfaces::MotorStates>& states_;
+  ipc::Subscriber<interfaces::JointCommands>& cmds_;
+  ipc::Subscriber<interfaces::DiagnosticReply>& replies_;
+  ipc::Publisher<interfaces::DiagnosticRequest>& requests_;
+  PublishCommands publish_commands_;
+  PublishStatus publish_status_;
+  interfaces::JointCommands dropped_{};
+};
 
 }  // namespace
 
@@ -148,46 +186,21 @@ int main(int argc, char** argv) {
     status_pub->publish(status);
   };
 
-  // ---- configure the motors (not RT: strings), answering every MotorStates with stop commands meanwhile.
+  // ---- configure the motors (not RT: strings): robot::ConfigPush over the diagnostic ports, answering
+  // every MotorStates with stop commands meanwhile.
   if (sup.needs_configuration()) {
-    sup.begin_configuring();
-    robot::ConfigPusher pusher(d, robot::ConfigPusher::Options{});
-    std::fprintf(stderr, "%s: configuring %zu firmware keys\n", kName, pusher.items());
-    bool have_states = false;
-    while (!rt::process_stop_flag().requested() && !pusher.done() && !pusher.failed()) {
-      waiter->wait_for_ns(5'000'000);
-      const std::int64_t now = rt::now_ns();
-      if (states_sub->take_latest(states) > 0) {
-        have_states = true;
-        if (sup.on_motor_states(states, now, out)) publish_out(now);
-        publish_status(now);
-      }
-      cmds_sub->take_latest(cmds);  // the controller may already run: its commands wait for `running`
-      if (!have_states) continue;   // the transport is not up yet: it could not proxy the requests
-      interfaces::DiagnosticReply reply;
-      while (diag_sub->take(reply)) {
-        // An exchange the transport gave up on (no complete answer within its timeout, e.g. a frame lost
-        // on the bus or a controller busy) is retried like a missing reply: the pusher resends it after
-        // its reply timeout, up to its attempts. Only an answer decides that a key failed.
-        if (reply.result == interfaces::DiagnosticResult::kTimeout) continue;
-        pusher.on_reply(reply.motor_id, static_cast<std::uint32_t>(reply.seq), reply.text_view(),
-                        reply.ok != 0, now);
-      }
-      if (auto req = pusher.poll(now)) {
-        diag_pub->publish_with([&](interfaces::DiagnosticRequest& r) {
-          r.motor_id = req->motor_id;
-          r.seq = req->seq;
-          r.publish_time_ns = rt::now_ns();
-          r.timeout_s = 0.25;
-          (void)interfaces::set_request_text(r, req->text);
-        });
-      }
-    }
-    if (pusher.failed())
-      std::fprintf(stderr, "%s: configuration failed: %s\n", kName, pusher.error().c_str());
-    else if (pusher.done())
-      std::fprintf(stderr, "%s: %zu firmware keys written and read back\n", kName, pusher.items());
-    sup.configuration_finished(pusher.done(), pusher.failed_motor(), rt::now_ns());
+    PushPorts io(
+        *states_sub, *cmds_sub, *diag_sub, *diag_pub,
+        [&](const interfaces::MotorCommands& c, std::int64_t now) {
+          out = c;
+          publish_out(now);
+        },
+        publish_status);
+    robot::ConfigPush push(d, sup, io, robot::ConfigPush::Options{});
+    std::fprintf(stderr, "%s: configuring %zu firmware keys\n", kName, push.keys());
+    while (!rt::process_stop_flag().requested() && push.step(rt::now_ns())) waiter->wait_for_ns(5'000'000);
+    push.finish(rt::now_ns());
+    std::fprintf(stderr, "%s: %s\n", kName, push.summary().c_str());
   }
 
   // ---- activate

@@ -4,16 +4,16 @@
 # and the command-line parser are libs/stack_tools and libs/cli.)
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(focrt_robot STATIC
+  src/config_push.cpp
   src/impedance.cpp
   src/supervisor.cpp
   src/tracking.cpp)
 add_library(focrt::robot ALIAS focrt_robot)
 target_include_directories(focrt_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(focrt_robot PUBLIC cxx_std_20)
-# supervisor.hpp includes libs/foc's thermal model; impedance.cpp reads the firmware's config defaults and
-# supervisor.cpp libs/motor's presets.
+# supervisor.hpp includes libs/foc's thermal model; the firmware's config schema comes with focrt::config.
 target_link_libraries(focrt_robot PUBLIC Eigen3::Eigen focrt::config focrt::interfaces focrt::rt focrt::ipc
-                      focrt::foc PRIVATE focrt::fw_app focrt::motor)
+                      focrt::foc)
 
 # The RT apps count their loop's heap allocations after activation and report them at exit (the integration
 # tests assert zero). The counting allocator (rt/ focrt_alloc_guard) replaces malloc; packagers who do not

@@ -1,7 +1,6 @@
 #include "focrt/robot/supervisor.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -16,89 +15,11 @@ using interfaces::JointCommandMode;
 using interfaces::MotorMode;
 using interfaces::SupervisorState;
 
-std::string format_value(double v) {
-  // Shortest text that reads back to the same double; the firmware parses it into its float.
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
-
 bool finite(double v) {
   return std::isfinite(v);
 }
 
 }  // namespace
-
-// ---------------------------------------------------------------------------------------------------------
-bool firmware_value_matches(double pushed, double read_back) {
-  if (std::isnan(pushed)) return std::isnan(read_back);
-  const double as_float = static_cast<double>(static_cast<float>(pushed));
-  const double tol = 1e-6 * std::max(1.0, std::abs(as_float));
-  return std::abs(read_back - as_float) <= tol || std::abs(read_back - pushed) <= tol;
-}
-
-ConfigPusher::ConfigPusher(const config::Deployment& d, const Options& options) : options_(options) {
-  for (const config::MotorConfig& m : d.motors) {
-    for (const config::FirmwareSetting& s : m.firmware.settings()) {
-      items_.push_back(Item{static_cast<std::uint8_t>(m.id), std::string(s.key->key), s.value});
-    }
-  }
-}
-
-std::optional<ConfigPusher::Request> ConfigPusher::poll(std::int64_t now_ns) {
-  if (done() || failed()) return std::nullopt;
-  if (waiting_) {
-    if (now_ns - sent_ns_ < options_.reply_timeout_ns) return std::nullopt;
-    if (attempt_ >= options_.attempts) {
-      const Item& it = items_[step_ / 2];
-      failed_motor_ = it.motor_id;
-      error_ = "motor " + std::to_string(it.motor_id) + ": no reply to '" +
-               (step_ % 2 == 0 ? "conf set " : "conf get ") + it.key + "' after " +
-               std::to_string(options_.attempts) + " attempts";
-      return std::nullopt;
-    }
-  } else {
-    attempt_ = 0;
-  }
-  const Item& it = items_[step_ / 2];
-  Request r;
-  r.motor_id = it.motor_id;
-  r.seq = ++seq_;
-  r.text = step_ % 2 == 0 ? "conf set " + it.key + " " + format_value(it.value) : "conf get " + it.key;
-  waiting_ = true;
-  sent_ns_ = now_ns;
-  ++attempt_;
-  return r;
-}
-
-void ConfigPusher::on_reply(std::uint8_t motor_id, std::uint32_t seq, std::string_view text, bool ok,
-                            std::int64_t /*now_ns*/) {
-  if (!waiting_ || done() || failed()) return;
-  const Item& it = items_[step_ / 2];
-  if (motor_id != it.motor_id || seq != seq_) return;  // a late reply to an earlier attempt
-  waiting_ = false;
-  while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' ')) {
-    text.remove_suffix(1);
-  }
-  const std::string what = (step_ % 2 == 0 ? "conf set " : "conf get ") + it.key;
-  if (!ok || text.rfind("ERR", 0) == 0) {
-    failed_motor_ = it.motor_id;
-    error_ = "motor " + std::to_string(it.motor_id) + ": '" + what + "' failed: " + std::string(text);
-    return;
-  }
-  if (step_ % 2 == 1) {
-    const std::string s(text);
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || !firmware_value_matches(it.value, v)) {
-      failed_motor_ = it.motor_id;
-      error_ = "motor " + std::to_string(it.motor_id) + ": " + it.key + " reads back '" + s + "', pushed " +
-               format_value(it.value);
-      return;
-    }
-  }
-  ++step_;
-}
 
 // ---------------------------------------------------------------------------------------------------------
 rt::Result<Supervisor> Supervisor::create(const config::Deployment& d, double rate_hz) {

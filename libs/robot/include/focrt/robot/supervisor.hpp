@@ -19,8 +19,8 @@
 // sample naming an unknown or repeated motor, or carrying a non-finite value, is rejected whole. The
 // controller's resulting JointCommands are then vetted like any others.
 //
-// create() and the ConfigPusher are not RT (strings); on_* and fill_status are RT: no allocation, no
-// syscalls, fixed arrays.
+// create() is not RT (strings); on_* and fill_status are RT: no allocation, no syscalls, fixed arrays. The
+// configuration push that precedes arming is ConfigPush (config_push.hpp).
 #pragma once
 
 #include <array>
@@ -44,54 +44,6 @@ inline constexpr std::uint8_t kFirstLimitCode = 96;
 inline constexpr double kPositionFaultMarginRad = 0.1;
 // The thermal model derates the torque limit linearly over this band below max_winding_temp_C.
 inline constexpr double kThermalDerateBandC = 10.0;
-
-// Pushes `conf set KEY VALUE` for every firmware key of every motor and reads each back with `conf get KEY`,
-// one request at a time, over the diagnostic channel the transport proxies. Not RT.
-class ConfigPusher {
- public:
-  struct Request {
-    std::uint8_t motor_id = 0;
-    std::uint32_t seq = 0;
-    std::string text;
-  };
-  struct Options {
-    std::int64_t reply_timeout_ns = 500'000'000;
-    int attempts = 3;
-  };
-
-  ConfigPusher() = default;
-  ConfigPusher(const config::Deployment& d, const Options& options);
-
-  // The request to send now, if any: the next step, or a retry after a timeout.
-  std::optional<Request> poll(std::int64_t now_ns);
-  void on_reply(std::uint8_t motor_id, std::uint32_t seq, std::string_view text, bool ok,
-                std::int64_t now_ns);
-
-  bool done() const { return step_ >= 2 * items_.size(); }
-  bool failed() const { return !error_.empty(); }
-  const std::string& error() const { return error_; }
-  std::uint8_t failed_motor() const { return failed_motor_; }
-  std::size_t items() const { return items_.size(); }
-
- private:
-  struct Item {
-    std::uint8_t motor_id;
-    std::string key;
-    double value;
-  };
-  std::vector<Item> items_;
-  Options options_{};
-  std::size_t step_ = 0;  // 2i: set item i, 2i+1: read it back
-  bool waiting_ = false;
-  std::uint32_t seq_ = 0;
-  std::int64_t sent_ns_ = 0;
-  int attempt_ = 0;
-  std::string error_;
-  std::uint8_t failed_motor_ = 0;
-};
-
-// True when a read-back value equals the pushed one up to the float32 the firmware stores.
-bool firmware_value_matches(double pushed, double read_back);
 
 class Supervisor {
  public:
@@ -128,7 +80,7 @@ class Supervisor {
   // RT: SIGTERM: stop every motor, latch safe with reason shutdown.
   void shutdown(std::int64_t now_ns, interfaces::MotorCommands& out) noexcept;
 
-  // Configuration hand-off (the app drives the ConfigPusher over the diagnostic channel).
+  // Configuration hand-off (ConfigPush calls these around its push over the diagnostic channel).
   void begin_configuring() noexcept;
   void configuration_finished(bool ok, std::uint8_t failed_motor, std::int64_t now_ns) noexcept;
 
