@@ -1,7 +1,8 @@
-// focrt-demo: runs libs/foc's current loop on the libs/motor plant (X4114-class motor, 40 kHz, one period
-// of computation delay), prints the q-axis step response and the measured closed-loop bandwidth against
-// the design, and exits 0 only if the figures meet spec (bandwidth within 10 %, overshoot <= 5 %,
-// steady-state error <= 0.5 %). All logic is in tests/sim/harness, shared with the sim tests.
+// focrt-demo: runs libs/foc's FOC step with the firmware's policies (foc_step.hpp: the step the servo's ISR
+// runs) on the libs/motor plant (X4114-class motor, 40 kHz, one period of computation delay), prints the
+// q-axis step response and the measured closed-loop bandwidth against the design, and exits 0 only if the
+// figures meet spec (bandwidth within 10 %, overshoot <= 5 %, steady-state error <= 0.5 %). All logic is in
+// tests/sim/harness, shared with the sim tests.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,8 +45,10 @@ int main() {
   std::printf("  motor: X4114 class, R %.3f ohm, L %.1f uH, lambda %.3f mWb, %d pole pairs, KV %.0f rpm/V\n",
               p.resistance_ohm, p.lq_H * 1e6, p.flux_linkage_Wb * 1e3, p.pole_pairs,
               focrt::motor::kv_rpm_V(p));
-  std::printf("  loop: %.0f kHz PWM, one period computation delay, bus %.0f V, design bandwidth %.0f Hz\n",
-              c.pwm_frequency_Hz / 1e3, c.vbus_V, c.bandwidth_Hz);
+  std::printf(
+      "  loop: the firmware's FOC step (foc::isr_foc_step), %.0f kHz PWM, one period computation delay,"
+      " bus %.0f V, design bandwidth %.0f Hz\n",
+      c.pwm_frequency_Hz / 1e3, c.vbus_V, c.bandwidth_Hz);
   {
     focrt::sim::CurrentLoopSim<double> s(c);
     std::printf("  gains (sampled-loop design): kp %.4f V/A, ki %.1f V/(A s)\n", s.loop().config().kp_q,

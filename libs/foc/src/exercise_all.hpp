@@ -45,7 +45,7 @@ T exercise_all(T x) {
   FieldWeakening<T> fw(FieldWeakeningConfig<T>{});
   const FieldWeakeningOutput<T> fo = fw.isr_update(x, T(12));
   ThermalModel<T> th(ThermalConfig<T>{T(0.1), T(2), T(50), T(25), T(70), T(80), T(25e-6)});
-  const T thermal = th.isr_update(x, T(2)) + th.time_to_derate_s(x) + th.current_limit_A(T(10)) +
+  const T thermal = th.update(x, T(2)) + th.time_to_derate_s(x) + th.current_limit_A(T(10)) +
                     continuous_current_A(th.config(), x) + thermal_derate_scale(x, T(70), T(80));
   return abc.a + s1.duty.a + s2.duty.b + s3.duty.c + s4.duty.a + g1->kp + g2->ki + g3->kp +
          g4.value_or(PiGains<T>{}).kp + step.pwm.duty.a + sc.sin + fast_atan2(x, T(2)) + ph.b.re +

@@ -152,7 +152,7 @@ void Supervisor::check_motors(const interfaces::MotorStates& states, std::int64_
     if (fresh && finite(s->position_rad)) m.position_rad = s->position_rad;
     // Thermal second opinion from the measured currents (the last good ones while a reply is missing).
     if (thermal_enabled_ && finite(s->q_current_A) && finite(s->d_current_A)) {
-      m.thermal.isr_update(s->d_current_A, s->q_current_A);
+      m.thermal.update(s->d_current_A, s->q_current_A);
       if (m.thermal.derate_scale() < 1.0) m.flags |= interfaces::kFlagThermalLimit;
     }
     if (s->fault != 0 && s->fault < kFirstLimitCode) m.flags |= interfaces::kFlagFault;

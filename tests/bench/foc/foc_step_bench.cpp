@@ -1,8 +1,10 @@
-// Host cost of one FOC current-control step as the ISR runs it (focrt::foc::isr_foc_step: Clarke, Park,
-// the dq CurrentLoop with decoupling and the voltage limit, inverse Park at the delay-compensated angle,
-// min/max SVPWM), in float and double, with libm and with fast_sin_cos. Inputs change every iteration
-// (a rotating balanced current set with noise-like perturbation from a table) and every output is passed
-// to DoNotOptimize, so nothing is hoisted or folded away. Also the seed's sector/T1/T2 SVPWM alone.
+// Host cost of one FOC current-control step (focrt::foc::isr_foc_step: Clarke, Park, the dq CurrentLoop
+// with decoupling and the voltage limit, inverse Park at the delay-compensated angle, SVPWM), in float and
+// double: with the default policies, which are what the firmware's ISR runs (fast_sin_cos, the advance by
+// a short series, duties-only SVPWM), and with libm sin/cos at the advanced angle and svpwm_min_max. Inputs
+// change every iteration (a rotating balanced current set with noise-like perturbation from a table) and
+// every output is passed to DoNotOptimize, so nothing is hoisted or folded away. Also the seed's sector/T1/T2
+// SVPWM alone.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -35,21 +37,28 @@ struct Inputs {
   }
 };
 
-template <typename T>
-void bm_foc_step(benchmark::State& state, TrigMode trig) {
+template <typename T, class Config>
+void bm_foc_step(benchmark::State& state, const Config& step_cfg) {
   static const Inputs<T> inputs;
   auto cfg = current_loop_config_from_bandwidth(T(0.1), T(30e-6), T(30e-6), T(0.004), T(25e-6), T(2000));
   CurrentLoop<T> loop(*cfg);
-  FocStepConfig<T> step_cfg;
-  step_cfg.trig = trig;
   std::size_t k = 0;
   for (auto _ : state) {
-    FocStepOutput<T> out = isr_foc_step(loop, inputs.in[k & (kInputs - 1)], step_cfg);
+    auto out = isr_foc_step(loop, inputs.in[k & (kInputs - 1)], step_cfg);
     benchmark::DoNotOptimize(out);
     benchmark::ClobberMemory();
     ++k;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
+// libm sin/cos for the sample angle and again at the advanced one, svpwm_min_max.
+template <typename T>
+FocStepConfig<T, SvpwmMinMaxModulator<T>, RecomputeDelay<T>> libm_config() {
+  FocStepConfig<T, SvpwmMinMaxModulator<T>, RecomputeDelay<T>> c;
+  c.trig = TrigMode::kStd;
+  c.delay.trig = TrigMode::kStd;
+  return c;
 }
 
 template <typename T>
@@ -64,17 +73,17 @@ void bm_svpwm_sector_times(benchmark::State& state) {
   }
 }
 
-void BM_FocStep_float_fast_trig(benchmark::State& s) {
-  bm_foc_step<float>(s, TrigMode::kFast);
+void BM_FocStep_float_firmware_policies(benchmark::State& s) {
+  bm_foc_step<float>(s, FocStepConfig<float>{});
 }
-void BM_FocStep_float_libm(benchmark::State& s) {
-  bm_foc_step<float>(s, TrigMode::kStd);
+void BM_FocStep_float_libm_min_max(benchmark::State& s) {
+  bm_foc_step<float>(s, libm_config<float>());
 }
-void BM_FocStep_double_fast_trig(benchmark::State& s) {
-  bm_foc_step<double>(s, TrigMode::kFast);
+void BM_FocStep_double_firmware_policies(benchmark::State& s) {
+  bm_foc_step<double>(s, FocStepConfig<double>{});
 }
-void BM_FocStep_double_libm(benchmark::State& s) {
-  bm_foc_step<double>(s, TrigMode::kStd);
+void BM_FocStep_double_libm_min_max(benchmark::State& s) {
+  bm_foc_step<double>(s, libm_config<double>());
 }
 void BM_SvpwmSectorTimes_float(benchmark::State& s) {
   bm_svpwm_sector_times<float>(s);
@@ -83,10 +92,10 @@ void BM_SvpwmSectorTimes_double(benchmark::State& s) {
   bm_svpwm_sector_times<double>(s);
 }
 
-BENCHMARK(BM_FocStep_float_fast_trig);
-BENCHMARK(BM_FocStep_float_libm);
-BENCHMARK(BM_FocStep_double_fast_trig);
-BENCHMARK(BM_FocStep_double_libm);
+BENCHMARK(BM_FocStep_float_firmware_policies);
+BENCHMARK(BM_FocStep_float_libm_min_max);
+BENCHMARK(BM_FocStep_double_firmware_policies);
+BENCHMARK(BM_FocStep_double_libm_min_max);
 BENCHMARK(BM_SvpwmSectorTimes_float);
 BENCHMARK(BM_SvpwmSectorTimes_double);
 

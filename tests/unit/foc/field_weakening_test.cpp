@@ -33,7 +33,7 @@ TYPED_TEST(FieldWeakeningTest, InactiveBelowThreshold) {
   for (int i = 0; i < 1000; ++i) out = fw.isr_update(T(5), T(10));
   EXPECT_EQ(out.id_ref_A, T(0));
   EXPECT_FALSE(out.active);
-  EXPECT_NEAR(out.iq_limit_A, T(10), tol<T>());
+  EXPECT_NEAR(current_circle_q_limit_A(T(10), out.id_ref_A), T(10), tol<T>());
 }
 
 TYPED_TEST(FieldWeakeningTest, DrivesIdNegativeAtIntegratorRateAboveThreshold) {
@@ -52,7 +52,7 @@ TYPED_TEST(FieldWeakeningTest, BoundedByMaxNegativeId) {
   FieldWeakeningOutput<T> out;
   for (int i = 0; i < 100000; ++i) out = fw.isr_update(T(10), T(10));
   EXPECT_EQ(out.id_ref_A, T(-8));
-  EXPECT_NEAR(out.iq_limit_A, T(6), 10 * tol<T>());  // sqrt(10^2 - 8^2)
+  EXPECT_NEAR(current_circle_q_limit_A(T(10), out.id_ref_A), T(6), 10 * tol<T>());  // sqrt(10^2 - 8^2)
 }
 
 TYPED_TEST(FieldWeakeningTest, BoundedByCurrentCircle) {
@@ -63,7 +63,7 @@ TYPED_TEST(FieldWeakeningTest, BoundedByCurrentCircle) {
   FieldWeakeningOutput<T> out;
   for (int i = 0; i < 100000; ++i) out = fw.isr_update(T(10), T(10));
   EXPECT_EQ(out.id_ref_A, T(-10));
-  EXPECT_EQ(out.iq_limit_A, T(0));
+  EXPECT_EQ(current_circle_q_limit_A(T(10), out.id_ref_A), T(0));
 }
 
 TYPED_TEST(FieldWeakeningTest, ReleasesWhenDemandFalls) {
@@ -84,7 +84,7 @@ TYPED_TEST(FieldWeakeningTest, DisabledPassesCommandThrough) {
   FieldWeakening<T> fw(c);
   const auto out = fw.isr_update(T(10), T(10), T(-3));
   EXPECT_EQ(out.id_ref_A, T(-3));
-  EXPECT_NEAR(out.iq_limit_A, T(std::sqrt(91.0)), 10 * tol<T>());
+  EXPECT_NEAR(current_circle_q_limit_A(T(10), out.id_ref_A), T(std::sqrt(91.0)), 10 * tol<T>());
 }
 
 // lambda_eff is the flux the q axis sees with a d-axis current: in steady state vq = R iq + w lambda_eff, so

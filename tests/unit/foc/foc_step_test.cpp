@@ -68,16 +68,20 @@ TYPED_TEST(FocStepTest, LoopLimitKeepsSvpwmUnsaturatedForAnyInput) {
   }
 }
 
+// The firmware's step (fast_sin_cos, the advance by a short series, duties-only SVPWM) against libm sin/cos
+// evaluated at the advanced angle and svpwm_min_max with its sector bookkeeping.
 TYPED_TEST(FocStepTest, FastAndLibmTrigGiveTheSameDutiesWithinTrigError) {
   using T = TypeParam;
   CurrentLoop<T> fast_loop = make_loop<T>();
   CurrentLoop<T> std_loop = make_loop<T>();
-  FocStepConfig<T> fast_cfg, std_cfg;
-  fast_cfg.trig = TrigMode::kFast;
+  const FocStepConfig<T> fast_cfg;
+  FocStepConfig<T, SvpwmMinMaxModulator<T>, RecomputeDelay<T>> std_cfg;
   std_cfg.trig = TrigMode::kStd;
+  std_cfg.delay.trig = TrigMode::kStd;
   for (int k = 0; k < 1000; ++k) {
     const double theta = 0.0063 * k;
     const auto s = test::balanced<T>(4.0, theta + 1.7);
+    // 1000 rad/s: an advance of 0.0375 rad, where the series' error is below 1e-9.
     const FocStepInput<T> in{s.a, s.b, T(theta), T(1000), T(kVbus), Dq<T>{T(0), T(5)}};
     const auto a = isr_foc_step(fast_loop, in, fast_cfg);
     const auto b = isr_foc_step(std_loop, in, std_cfg);
@@ -85,6 +89,47 @@ TYPED_TEST(FocStepTest, FastAndLibmTrigGiveTheSameDutiesWithinTrigError) {
     EXPECT_NEAR(a.pwm.duty.a, b.pwm.duty.a, 1e-4);
     EXPECT_NEAR(a.pwm.duty.b, b.pwm.duty.b, 1e-4);
     EXPECT_NEAR(a.pwm.duty.c, b.pwm.duty.c, 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace focrt::foc
+
+namespace focrt::foc {
+namespace {
+
+// The advance by rotation: within |d|^5/120 of sin/cos of the advanced angle, for advances up to 0.5 rad.
+TYPED_TEST(FocStepTest, RotateDelayMatchesTheAdvancedAngleWithinItsSeriesBound) {
+  using T = TypeParam;
+  for (double theta = -3.0; theta < 3.2; theta += 0.37) {
+    for (double delta = -0.5; delta <= 0.5; delta += 0.05) {
+      const FocAngle<T> a{T(theta), SinCos<T>{T(std::sin(theta)), T(std::cos(theta))}, T(0)};
+      const SinCos<T> r = RotateDelay<T>{}.advance(a, T(delta));
+      const double bound = std::pow(std::fabs(delta), 5) / 120.0 + 1e-6;
+      EXPECT_NEAR(double(r.sin), std::sin(theta + delta), bound);
+      EXPECT_NEAR(double(r.cos), std::cos(theta + delta), bound);
+    }
+  }
+}
+
+// The entry point after Park gives what the whole step gives from the phase currents.
+TYPED_TEST(FocStepTest, StepAfterParkEqualsTheWholeStep) {
+  using T = TypeParam;
+  CurrentLoop<T> whole = make_loop<T>();
+  CurrentLoop<T> after_park = make_loop<T>();
+  const FocStepConfig<T> cfg;
+  for (int k = 0; k < 200; ++k) {
+    const double theta = 0.031 * k;
+    const auto s = test::balanced<T>(3.0, theta + 0.4);
+    const FocStepInput<T> in{s.a, s.b, T(theta), T(2500), T(kVbus), Dq<T>{T(-1), T(6)}};
+    const auto a = isr_foc_step(whole, in, cfg);
+    const FocAngle<T> angle{in.theta_rad, fast_sin_cos(in.theta_rad), in.omega_rad_s};
+    const auto b = isr_foc_current_step(after_park, angle, isr_foc_measure(in.i_a_A, in.i_b_A, angle.sc),
+                                        in.i_ref_A, in.vbus_V, cfg);
+    ASSERT_EQ(a.pwm.duty.a, b.pwm.duty.a);
+    ASSERT_EQ(a.pwm.duty.b, b.pwm.duty.b);
+    ASSERT_EQ(a.pwm.duty.c, b.pwm.duty.c);
+    ASSERT_EQ(a.loop.v_V.d, b.loop.v_V.d);
   }
 }
 

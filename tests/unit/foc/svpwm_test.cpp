@@ -1,6 +1,7 @@
 #include "focrt/foc/svpwm.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "foc_test_util.hpp"
 
@@ -306,6 +307,68 @@ TYPED_TEST(SvpwmTest, SixStep180KeepsVoltageVectorWithin30DegreesOfQ) {
     const double err =
         std::remainder(std::atan2(s.beta, s.alpha) - (theta + test::kPiD / 2.0), 2 * test::kPiD);
     EXPECT_LE(std::abs(err), test::kPiD / 6.0 + 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace focrt::foc
+
+namespace focrt::foc {
+namespace {
+
+// svpwm_duties (the duties-only modulator the firmware's FOC step uses) against svpwm_min_max, which
+// derives the same modulation with sector and on-times, and against the phase voltages it must produce.
+TYPED_TEST(SvpwmTest, DutiesOnlyModulatorEqualsMinMaxInsideTheHexagon) {
+  using T = TypeParam;
+  for (int k = 0; k < 3600; ++k) {
+    const double th = double(k) * 0.01;
+    for (double mag : {0.0, 1.0, 7.0, 13.8, 13.85}) {  // up to the inscribed circle Vbus/sqrt(3) = 13.856
+      const AlphaBeta<T> v = polar<T>(mag, th);
+      const auto ref = svpwm_min_max(v, T(kVbus));
+      const auto d = svpwm_duties(v, T(kVbus));
+      ASSERT_FALSE(d.saturated);
+      ASSERT_NEAR(double(d.duty.a), double(ref.duty.a), 1e-6);
+      ASSERT_NEAR(double(d.duty.b), double(ref.duty.b), 1e-6);
+      ASSERT_NEAR(double(d.duty.c), double(ref.duty.c), 1e-6);
+    }
+  }
+}
+
+TYPED_TEST(SvpwmTest, DutiesOnlyModulatorScalesOntoTheHexagonKeepingTheAngleAndDutiesInRange) {
+  using T = TypeParam;
+  for (int k = 0; k < 360; ++k) {
+    const AlphaBeta<T> v = polar<T>(40.0, double(k) * 0.0175);
+    const auto d = svpwm_duties(v, T(kVbus));
+    const auto ref = svpwm_min_max(v, T(kVbus));  // the library clamps onto the hexagon radially too
+    EXPECT_TRUE(d.saturated);
+    EXPECT_NEAR(double(d.duty.a), double(ref.duty.a), 1e-5);
+    EXPECT_NEAR(double(d.duty.b), double(ref.duty.b), 1e-5);
+    EXPECT_NEAR(double(d.duty.c), double(ref.duty.c), 1e-5);
+    for (T x : {d.duty.a, d.duty.b, d.duty.c}) {
+      EXPECT_GE(x, T(0));
+      EXPECT_LE(x, T(1));
+    }
+  }
+}
+
+TYPED_TEST(SvpwmTest, DutiesOnlyModulatorProducesTheCommandedPhaseVoltages) {
+  using T = TypeParam;
+  // Phase voltage to the star point = duty * Vbus - mean; its Clarke transform must give the command back.
+  const auto d = svpwm_duties(AlphaBeta<T>{T(5), T(-3)}, T(kVbus));
+  const test::StarVoltages s =
+      test::star_voltages(double(d.duty.a), double(d.duty.b), double(d.duty.c), kVbus);
+  EXPECT_NEAR(s.alpha, 5.0, 1e-4);
+  EXPECT_NEAR(s.beta, -3.0, 1e-4);
+}
+
+TYPED_TEST(SvpwmTest, DutiesOnlyModulatorGivesHalfDutiesForAnInvalidBus) {
+  using T = TypeParam;
+  for (T vbus : {T(0), T(-5), std::numeric_limits<T>::quiet_NaN()}) {
+    const auto d = svpwm_duties(AlphaBeta<T>{T(5), T(-3)}, vbus);
+    EXPECT_TRUE(d.saturated);
+    EXPECT_EQ(d.duty.a, T(0.5));
+    EXPECT_EQ(d.duty.b, T(0.5));
+    EXPECT_EQ(d.duty.c, T(0.5));
   }
 }
 

@@ -27,7 +27,7 @@ TYPED_TEST(ThermalTest, HeatingFollowsFirstOrderClosedForm) {
   const int steps = 300000;  // 300 s
   double max_err = 0.0;
   for (int n = 1; n <= steps; ++n) {
-    const double got = double(model.isr_update_power(T(p)));
+    const double got = double(model.update_power(T(p)));
     if (n % 1000 == 0) {
       const double t = n * kTs;
       max_err = std::max(max_err, std::abs(got - (kAmb + p * kRth * (1 - std::exp(-t / tau)))));
@@ -43,7 +43,7 @@ TYPED_TEST(ThermalTest, SteadyStateIsAmbientPlusPowerTimesThermalResistance) {
   auto c = config<T>();
   c.ts_s = T(1);  // 1 s steps: still stable (Ts << 2 Rth C) and reaches steady state quickly
   ThermalModel<T> model(c);
-  for (int n = 0; n < 10000; ++n) model.isr_update_power(T(5));
+  for (int n = 0; n < 10000; ++n) model.update_power(T(5));
   EXPECT_NEAR(model.temperature_C(), T(kAmb + 5 * kRth), T(1e-3));
 }
 
@@ -51,7 +51,7 @@ TYPED_TEST(ThermalTest, CoolingFollowsFirstOrderClosedForm) {
   using T = TypeParam;
   ThermalModel<T> model(config<T>());
   model.reset(T(75));
-  for (int n = 0; n < 100000; ++n) model.isr_update_power(T(0));
+  for (int n = 0; n < 100000; ++n) model.update_power(T(0));
   const double expected = kAmb + 50.0 * std::exp(-100.0 / (kRth * kC));
   EXPECT_NEAR(double(model.temperature_C()), expected, sizeof(T) == 4 ? 0.2 : 1e-2);
 }
@@ -96,7 +96,7 @@ TYPED_TEST(ThermalTest, TimeToDerateMatchesSimulatedCrossing) {
   const double predicted = double(model.time_to_derate_s(T(i_peak)));
   int n = 0;
   while (model.temperature_C() < T(70) && n < 10000000) {
-    model.isr_update(T(0), T(i_peak));
+    model.update(T(0), T(i_peak));
     ++n;
   }
   EXPECT_NEAR(n * 1e-2, predicted, 0.01 * predicted);

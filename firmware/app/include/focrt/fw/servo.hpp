@@ -1,13 +1,19 @@
-// The servo: the whole motor-control law of one axis, written against the hardware layer H (a type
-// satisfying Hal<H, T>) and nothing else, so the MCU board and the SIL plant run the same code.
-//   isr_step()  RT, once per PWM period: sensors → encoder/PLL → safety → watchdog → mode logic →
-//               Id/Iq refs → dq current loop → inverse Park → SVPWM → duties.
-//   poll()      main loop: thermal model, I²t peak budget, derived values; never touches the hardware.
-//   command()   main loop: hands a command to the ISR through a double buffer (swapped at a period start).
-//   status()    main loop: a consistent copy of what the ISR published last.
-// Faults latch, put the gates off (freewheel) in the ISR that detects them, and clear only on a stop
-// command. The servo must never enable the gates in mode 0 or 1, never brake unless mode 15 is
-// commanded, and never use double on the MCU (T = float there).
+// The servo: the whole motor-control law of one axis, written against the
+// hardware layer H (a type satisfying Hal<H, T>) and nothing else, so the MCU
+// board and the SIL plant run the same code.
+//   isr_step()  RT, once per PWM period: sensors → encoder/PLL → Clarke/Park →
+//   safety → watchdog → mode
+//               logic → Id/Iq refs → the libs/foc FOC step (foc_step.hpp with
+//               its default policies: dq current loop → delay compensation →
+//               inverse Park → SVPWM) → duties.
+//   poll()      main loop: thermal model, I²t peak budget, derived values;
+//   never touches the hardware. command()   main loop: hands a command to the
+//   ISR through a double buffer (swapped at a period start). status()    main
+//   loop: a consistent copy of what the ISR published last.
+// Faults latch, put the gates off (freewheel) in the ISR that detects them, and
+// clear only on a stop command. The servo must never enable the gates in mode 0
+// or 1, never brake unless mode 15 is commanded, and never use double on the
+// MCU (T = float there).
 #pragma once
 
 #include <algorithm>
@@ -23,6 +29,7 @@
 #include "focrt/foc/current_loop.hpp"
 #include "focrt/foc/fast_trig.hpp"
 #include "focrt/foc/field_weakening.hpp"
+#include "focrt/foc/foc_step.hpp"
 #include "focrt/foc/thermal.hpp"
 #include "focrt/foc/transforms.hpp"
 #include "focrt/fw/command.hpp"
@@ -31,7 +38,6 @@
 #include "focrt/fw/double_buffer.hpp"
 #include "focrt/fw/hal.hpp"
 #include "focrt/fw/modes.hpp"
-#include "focrt/fw/modulator.hpp"
 
 namespace focrt::fw {
 
@@ -39,6 +45,8 @@ template <class H, typename T = float>
 requires Hal<H, T>
 class Servo {
  public:
+  using Modulator = foc::SvpwmDutiesModulator<T>;
+
   // Main loop → ISR, refreshed by poll().
   struct PollOutput {
     T current_limit_A = T(0);  // I²t budget (continuous .. peak)
@@ -51,7 +59,8 @@ class Servo {
   Servo(const Servo&) = delete;  // s_ refers into this object's own status buffer
   Servo& operator=(const Servo&) = delete;
 
-  // Not RT. Validates, derives, and hands the derived values to the ISR; false leaves everything unchanged.
+  // Not RT. Validates, derives, and hands the derived values to the ISR; false
+  // leaves everything unchanged.
   [[nodiscard]] bool configure(const ServoConfig<T>& cfg) {
     const auto d = derive(cfg);
     if (!d) return false;
@@ -74,7 +83,8 @@ class Servo {
     return true;
   }
 
-  // Not RT. conf set: one key, validated against the schema and the whole configuration.
+  // Not RT. conf set: one key, validated against the schema and the whole
+  // configuration.
   [[nodiscard]] ConfigSetResult set_config_value(const char* key, float value) {
     ServoConfig<T> c = config_;
     const ConfigSetResult r = config_set(c, key, value);
@@ -96,7 +106,7 @@ class Servo {
     }
     thermal_acc_s_ += dt_s;
     while (thermal_acc_s_ >= kThermalStep_s) {
-      thermal_.isr_update(s.i_d_A, s.i_q_A);
+      thermal_.update(s.i_d_A, s.i_q_A);
       thermal_acc_s_ -= kThermalStep_s;
     }
     peak_.update(peak_cfg_, std::sqrt(s.i_d_A * s.i_d_A + s.i_q_A * s.i_q_A), dt_s);
@@ -115,45 +125,141 @@ class Servo {
 
     const IsrTiming timing = hal_.isr_timing();
     const AdcSample<T> adc = hal_.isr_read_adc();
-    const EncoderSample enc = hal_.isr_read_encoder();
+    const bool encoder_ok = isr_encoder(hal_.isr_read_encoder(), d);
 
-    // Encoder: PLL for position/velocity, the raw count for the angle (no filter lag).
-    bool encoder_ok = enc.valid;
+    // Currents in the firmware's phase frame (invert swaps b and c), measured
+    // in dq at the sampled angle.
+    const T ia = adc.i_a_A;
+    const T ib = d.invert ? adc.i_c_A : adc.i_b_A;
+    const T ic = d.invert ? adc.i_b_A : adc.i_c_A;
+    angle_.sc = foc::fast_sin_cos(angle_.theta_rad);
+    const foc::Dq<T> i_meas = foc::isr_foc_measure(ia, ib, angle_.sc);
+    s_.i_d_A = i_meas.d;
+    s_.i_q_A = i_meas.q;
+    s_.vbus_V = adc.vbus_V;
+
+    if (new_command) handle_command(cmd_buf_.isr_current(), d);
+    isr_safety(adc, ia, ib, ic, encoder_ok, timing, po, d);
+
+    // Current limit: the I²t budget, derated by the worse of the thermal model
+    // and the measured temperature.
+    const T measured_derate =
+        adc.temperature_C <= d.derate_temperature_C
+            ? T(1)
+            : foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C);
+    const T derate = control::min_of(po.model_derate, measured_derate);
+    s_.current_limit_A = po.current_limit_A * derate;
+    s_.limit = derate < T(1) ? Limit::kMotorTemperature : Limit::kNone;
+    s_.i_d_ref_A = T(0);
+    s_.i_q_ref_A = T(0);
+    s_.v_d_V = T(0);
+    s_.v_q_V = T(0);
+    s_.torque_cmd_Nm = T(0);
+
+    const ServoCommand<T>& cmd = cmd_buf_.isr_current();
+    T id_cmd = T(0);
+    T iq_cmd = T(0);
+    bool drive_current = false;
+    switch (s_.mode) {
+      case Mode::kStopped:
+      case Mode::kFault:
+        gates_off();
+        break;
+      case Mode::kBrake:
+        gates_ = Gates::kBrake;
+        hal_.isr_set_gates(Gates::kBrake);
+        break;
+      case Mode::kVoltageDq: {
+        const T vmax = d.current_loop.max_voltage_ratio * s_.vbus_V * foc::kInvSqrt3<T>;
+        foc::Dq<T> v{cmd.v_d_V, cmd.v_q_V};
+        const T mag = foc::magnitude(v);
+        if (mag > vmax) {
+          v = {v.d * vmax / mag, v.q * vmax / mag};
+          s_.limit = Limit::kVoltage;
+        }
+        output(v, foc::isr_foc_output(v, angle_, s_.vbus_V, d.ts_s, d.foc_step), d);
+        break;
+      }
+      case Mode::kCurrent:
+        id_cmd = cmd.i_d_A;
+        iq_cmd = cmd.i_q_A;
+        drive_current = true;
+        break;
+      case Mode::kPosition:
+      case Mode::kZeroVelocity:
+      case Mode::kPositionTimeout:
+        if (s_.mode == Mode::kPositionTimeout && timeout_freewheel_) {
+          gates_off();
+          break;
+        }
+        iq_cmd = position_torque(cmd, d) * d.inv_kt_A_Nm;
+        drive_current = true;
+        break;
+      default:  // a mode the servo does not implement is never entered
+                // (handle_command ignores it)
+        break;
+    }
+    if (drive_current) run_current(id_cmd, iq_cmd, i_meas, d);
+    publish(timing, adc, po, d);
+  }
+
+ private:
+  static constexpr T kThermalStep_s = T(0.001);
+
+  void apply_derived() {
+    const DerivedParams<T>& d = derived_buf_.isr_current();
+    const foc::Dq<T> integ{current_loop_.pi_d().integrator(), current_loop_.pi_q().integrator()};
+    current_loop_.configure(d.current_loop);
+    current_loop_.reset(integ);  // a gain change is bumpless
+    field_weakening_.configure(d.field_weakening);
+    pll_.configure(d.encoder_cpr, d.encoder_pll_filter_Hz, d.ts_s);
+    traj_.set_limits(limits_, d.ts_s);
+  }
+
+  void push_poll_output() {
+    PollOutput po;
+    po.current_limit_A = peak_.limit_A() > T(0) ? peak_.limit_A() : peak_cfg_.peak_A;
+    po.model_derate = thermal_.derate_scale();
+    po.model_temperature_C = thermal_.temperature_C();
+    po.model_over_temperature = thermal_seeded_ && thermal_.temperature_C() >= config_.fault_temperature_C;
+    poll_buf_.write(po);
+  }
+
+  // RT: the encoder sample through the PLL (position, velocity) and the
+  // electrical angle from the raw count (no filter lag); false on a loss or a
+  // jump no real motion could make.
+  [[gnu::always_inline]] bool isr_encoder(const EncoderSample& enc, const DerivedParams<T>& d) {
+    bool ok = enc.valid;
     if (enc.valid) {
       if (!pll_started_) {
         pll_.reset(enc.count);
         pll_started_ = true;
       } else if (std::fabs(pll_.isr_update(enc.count)) > d.jump_threshold_rev) {
-        encoder_ok = false;
+        ok = false;
       }
-      if (encoder_ok) {
-        const T sign = d.invert ? T(-1) : T(1);
-        const T e = d.pole_pairs_f * sign * (pll_.measured_fraction_rev() - d.encoder_offset_rev);
-        theta_e_rad_ = foc::kTwoPi<T> * (e - control::floor_small(e));
+      if (ok) {
+        const T e = d.pole_pairs_signed * (pll_.measured_fraction_rev() - d.encoder_offset_rev);
+        angle_.theta_rad = foc::kTwoPi<T> * (e - control::floor_small(e));
       }
     } else {
       pll_started_ = false;  // re-acquire from the first good sample after a loss
     }
-    encoder_ok = encoder_ok && pll_started_;
     const T sign = d.invert ? T(-1) : T(1);
     s_.position_rev = sign * pll_.position_rev();
     s_.velocity_rev_s = sign * pll_.velocity_rev_s();
-    const T omega_e = s_.velocity_rev_s * d.rev_s_to_rad_s_e;
+    angle_.omega_rad_s = s_.velocity_rev_s * d.rev_s_to_rad_s_e;
+    return ok && pll_started_;
+  }
 
-    // Currents in the firmware's phase frame (invert swaps b and c).
-    const T ia = adc.i_a_A;
-    const T ib = d.invert ? adc.i_c_A : adc.i_b_A;
-    const T ic = d.invert ? adc.i_b_A : adc.i_c_A;
-    sc_ = foc::fast_sin_cos(theta_e_rad_);
-    i_meas_ = foc::park(foc::clarke(ia, ib), sc_.sin, sc_.cos);
-    s_.vbus_V = adc.vbus_V;
-
-    if (new_command) handle_command(cmd_buf_.isr_current(), d);
-
-    // Safety, whenever the gates may be on. Order = seed §14 hierarchy.
+  // RT: the fault checks in the seed's section-14 order, whenever the gates may
+  // be on, then the command watchdog.
+  [[gnu::always_inline]] void isr_safety(const AdcSample<T>& adc, T ia, T ib, T ic, bool encoder_ok,
+                                         const IsrTiming& timing, const PollOutput& po,
+                                         const DerivedParams<T>& d) {
     if (is_active(s_.mode)) {
       Fault f = Fault::kNone;
-      // Each phase compared on its own so a NaN sample trips too (the comparator model).
+      // Each phase compared on its own so a NaN sample trips too (the
+      // comparator model).
       if (!(std::fabs(ia) <= d.trip_A && std::fabs(ib) <= d.trip_A && std::fabs(ic) <= d.trip_A)) {
         f = Fault::kMotorDriver;
       } else if (adc.temperature_C >= d.fault_temperature_C || po.model_over_temperature) {
@@ -178,95 +284,15 @@ class Servo {
     if (watchdog_periods_ != 0 && (s_.mode == Mode::kCurrent || s_.mode == Mode::kVoltageDq ||
                                    s_.mode == Mode::kPosition || s_.mode == Mode::kZeroVelocity)) {
       if (s_.isr_count - last_command_isr_ > watchdog_periods_) {
-        // Position-family modes damp as moteus does (servo.timeout_mode); a host that stopped sending raw
-        // current or voltage commands gets the seed's reaction, gates off.
+        // Position-family modes damp as moteus does (servo.timeout_mode); a
+        // host that stopped sending raw current or voltage commands gets the
+        // seed's reaction, gates off.
         timeout_freewheel_ = !(s_.mode == Mode::kPosition || s_.mode == Mode::kZeroVelocity) ||
                              d.timeout_behaviour == TimeoutBehaviour::kFreewheel;
         s_.mode = Mode::kPositionTimeout;
         law_.reset();
       }
     }
-
-    // Current limit: the I²t budget, derated by the worse of the thermal model and the measured temperature.
-    const T measured_derate =
-        adc.temperature_C <= d.derate_temperature_C
-            ? T(1)
-            : foc::thermal_derate_scale(adc.temperature_C, d.derate_temperature_C, d.fault_temperature_C);
-    const T derate = control::min_of(po.model_derate, measured_derate);
-    s_.current_limit_A = po.current_limit_A * derate;
-    s_.limit = derate < T(1) ? Limit::kMotorTemperature : Limit::kNone;
-    i_ref_ = {T(0), T(0)};
-    v_out_ = {T(0), T(0)};
-    s_.torque_cmd_Nm = T(0);
-
-    const ServoCommand<T>& cmd = cmd_buf_.isr_current();
-    switch (s_.mode) {
-      case Mode::kStopped:
-      case Mode::kFault:
-        gates_off();
-        break;
-      case Mode::kBrake:
-        gates_ = Gates::kBrake;
-        hal_.isr_set_gates(Gates::kBrake);
-        break;
-      case Mode::kVoltageDq: {
-        const T vmax = d.current_loop.max_voltage_ratio * s_.vbus_V * foc::kInvSqrt3<T>;
-        foc::Dq<T> v{cmd.v_d_V, cmd.v_q_V};
-        const T mag = foc::magnitude(v);
-        if (mag > vmax) {
-          v = {v.d * vmax / mag, v.q * vmax / mag};
-          s_.limit = Limit::kVoltage;
-        }
-        output_voltage(v, omega_e, d);
-        break;
-      }
-      case Mode::kCurrent:
-        run_current(cmd.i_d_A, cmd.i_q_A, omega_e, d);
-        break;
-      case Mode::kPosition:
-      case Mode::kZeroVelocity:
-      case Mode::kPositionTimeout: {
-        if (s_.mode == Mode::kPositionTimeout && timeout_freewheel_) {
-          gates_off();
-          break;
-        }
-        const T torque = position_torque(cmd, d);
-        run_current(T(0), torque * d.inv_kt_A_Nm, omega_e, d);
-        break;
-      }
-      default:  // a mode the servo does not implement is never entered (handle_command ignores it)
-        break;
-    }
-    publish(timing, adc, po, d);
-  }
-
- private:
-  static constexpr T kThermalStep_s = T(0.001);
-
-  void apply_derived() {
-    const DerivedParams<T>& d = derived_buf_.isr_current();
-    // A new motor or encoder geometry under a driving mode would make the electrical angle jump: fault 41, as
-    // moteus faults when its position configuration changes while it drives (36 if the motor is unusable).
-    const Geometry g{d.pole_pairs, d.invert, d.encoder_offset_rev, d.encoder_cpr};
-    if (is_active(s_.mode) && s_.mode != Mode::kBrake && !(g == geometry_)) {
-      enter_fault(d.motor_configured ? Fault::kConfigChanged : Fault::kMotorNotConfigured);
-    }
-    geometry_ = g;
-    const foc::Dq<T> integ{current_loop_.pi_d().integrator(), current_loop_.pi_q().integrator()};
-    current_loop_.configure(d.current_loop);
-    current_loop_.reset(integ);  // a gain change is bumpless
-    fw_.configure(d.field_weakening);
-    pll_.configure(d.encoder_cpr, d.encoder_pll_filter_Hz, d.ts_s);
-    traj_.set_limits(limits_, d.ts_s);
-  }
-
-  void push_poll_output() {
-    PollOutput po;
-    po.current_limit_A = peak_.limit_A() > T(0) ? peak_.limit_A() : peak_cfg_.peak_A;
-    po.model_derate = thermal_.derate_scale();
-    po.model_temperature_C = thermal_.temperature_C();
-    po.model_over_temperature = thermal_seeded_ && thermal_.temperature_C() >= config_.fault_temperature_C;
-    poll_buf_.write(po);
   }
 
   // RT.
@@ -281,17 +307,11 @@ class Servo {
     if (s_.mode == Mode::kFault || s_.mode == Mode::kPositionTimeout) return;
     const Mode prev = s_.mode;
     switch (cmd.mode) {
+      case Mode::kBrake:
       case Mode::kVoltageDq:
       case Mode::kCurrent:
       case Mode::kPosition:
       case Mode::kZeroVelocity:
-        if (!d.motor_configured) {  // as moteus: no drive without pole pairs and motor constants
-          enter_fault(Fault::kMotorNotConfigured);
-          return;
-        }
-        s_.mode = cmd.mode;
-        break;
-      case Mode::kBrake:
         s_.mode = cmd.mode;
         break;
       default:
@@ -305,7 +325,7 @@ class Servo {
                              prev == Mode::kZeroVelocity;
     if (!was_driving) {
       current_loop_.reset();
-      fw_.reset();
+      field_weakening_.reset();
     }
     if (s_.mode == Mode::kPosition) {
       if (prev != Mode::kPosition) {
@@ -325,8 +345,9 @@ class Servo {
     }
   }
 
-  // RT: torque from the position / impedance law (damping only in zero-velocity and timeout modes).
-  T position_torque(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
+  // RT: torque from the position / impedance law (damping only in zero-velocity
+  // and timeout modes).
+  [[gnu::always_inline]] T position_torque(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
     control::PositionInput<T> in;
     in.position_rev = s_.position_rev;
     in.velocity_rev_s = s_.velocity_rev_s;
@@ -354,7 +375,8 @@ class Servo {
     const auto out = law_.isr_update(g, in, d.ts_s);
     T torque = out.torque_Nm;
     if (out.limited) s_.limit = Limit::kMaxTorque;
-    // Past the velocity limit, no torque in the direction of motion (braking is still allowed).
+    // Past the velocity limit, no torque in the direction of motion (braking is
+    // still allowed).
     if (std::fabs(s_.velocity_rev_s) > d.max_velocity_rev_s && torque * s_.velocity_rev_s > T(0)) {
       torque = T(0);
       s_.limit = Limit::kVelocity;
@@ -363,48 +385,47 @@ class Servo {
     return torque;
   }
 
-  // RT: dq references through the limits, then the current loop and the modulator.
-  void run_current(T id_cmd, T iq_cmd, T omega_e, const DerivedParams<T>& d) {
+  // RT: dq references through the limits (flux braking, field weakening, the
+  // current circle), then the libs/foc step after Park: current loop, delay
+  // compensation, inverse Park, SVPWM.
+  [[gnu::always_inline]] void run_current(T id_cmd, T iq_cmd, const foc::Dq<T>& i_meas,
+                                          const DerivedParams<T>& d) {
     const T lim = s_.current_limit_A;
     T id = id_cmd;
-    // Flux braking: bus above the threshold → d current that burns the regenerated power in the winding.
+    // Flux braking: bus above the threshold → d current that burns the
+    // regenerated power in the winding.
     if (s_.vbus_V > d.flux_brake_min_voltage_V) {
       id -= (s_.vbus_V - d.flux_brake_min_voltage_V) * d.inv_flux_brake_resistance_S;
       s_.limit = Limit::kFluxBraking;
     }
-    if (d.fw_enable) {
-      const auto fw = fw_.isr_update(last_v_mag_V_, last_v_limit_V_, T(0));
+    if (d.field_weakening.enabled) {
+      const auto fw = field_weakening_.isr_update(foc::magnitude(last_loop_v_), last_v_limit_V_, T(0));
       id += fw.id_weakening_A;
       s_.id_field_weakening_A = fw.id_weakening_A;
       if (fw.active) s_.limit = Limit::kFieldWeakening;
     } else {
       s_.id_field_weakening_A = T(0);
     }
-    T id_ref = std::clamp(id, -lim, lim);
-    const T iq_lim = std::sqrt(control::max_of(lim * lim - id_ref * id_ref, T(0)));
-    T iq_ref = std::clamp(iq_cmd, -iq_lim, iq_lim);
+    T id_ref = control::clamp_to(id, -lim, lim);
+    const T iq_lim = foc::current_circle_q_limit_A(lim, id_ref);
+    T iq_ref = control::clamp_to(iq_cmd, -iq_lim, iq_lim);
     if (iq_ref != iq_cmd || id_ref != id) s_.limit = Limit::kCurrent;
     if (std::isnan(iq_ref) || std::isnan(id_ref)) id_ref = iq_ref = T(0);
-    i_ref_ = {id_ref, iq_ref};
-    const auto out = current_loop_.isr_update(i_ref_, i_meas_, omega_e, s_.vbus_V);
-    last_v_mag_V_ = foc::magnitude(out.v_V);
-    last_v_limit_V_ = out.v_limit_V;
-    output_voltage(out.v_V, omega_e, d);
+    s_.i_d_ref_A = id_ref;
+    s_.i_q_ref_A = iq_ref;
+    const auto step = foc::isr_foc_current_step(current_loop_, angle_, i_meas, foc::Dq<T>{id_ref, iq_ref},
+                                                s_.vbus_V, d.foc_step);
+    last_loop_v_ = step.loop.v_V;
+    last_v_limit_V_ = step.loop.v_limit_V;
+    output(step.loop.v_V, foc::FocOutput<T, Modulator>{step.v_alpha_beta_V, step.pwm}, d);
   }
 
-  // RT: inverse Park at the angle the rotor will have mid-way through the period the duties act in.
-  void output_voltage(foc::Dq<T> v, T omega_e, const DerivedParams<T>& d) {
-    v_out_ = v;
-    const T delta = omega_e * d.ts_s * d.delay_comp_periods;
-    const T d2 = delta * delta;
-    const T sd = delta * (T(1) - d2 * (T(1) / T(6)));
-    const T cd = T(1) - d2 * (T(0.5) - d2 * (T(1) / T(24)));
-    const T s = sc_.sin * cd + sc_.cos * sd;
-    const T c = sc_.cos * cd - sc_.sin * sd;
-    const T inv_vbus = s_.vbus_V > T(0) ? T(1) / s_.vbus_V : T(0);
-    const PhaseDuties<T> m = isr_modulate(foc::inverse_park(v, s, c), inv_vbus);
-    const PhaseDuties<T> duty{m.a, d.invert ? m.c : m.b, d.invert ? m.b : m.c};
-    hal_.isr_set_duties(duty);
+  // RT: the step's duties to the HAL (invert swaps b and c back), gates on.
+  void output(const foc::Dq<T>& v, const foc::FocOutput<T, Modulator>& o, const DerivedParams<T>& d) {
+    s_.v_d_V = v.d;
+    s_.v_q_V = v.q;
+    const foc::Abc<T>& m = o.pwm.duty;
+    hal_.isr_set_duties(PhaseDuties<T>{m.a, d.invert ? m.c : m.b, d.invert ? m.b : m.c});
     gates_ = Gates::kOn;
     hal_.isr_set_gates(Gates::kOn);
   }
@@ -422,24 +443,19 @@ class Servo {
     s_.fault_isr_count = s_.isr_count;
     watchdog_periods_ = 0;
     current_loop_.reset();
-    fw_.reset();
+    field_weakening_.reset();
     law_.reset();
   }
 
-  // RT: most of the status is the ISR's own state, kept in the published value itself (s_); the rest is
-  // filled here, then the sequence counter closes the update.
+  // RT: most of the status is the ISR's own state, kept in the published value
+  // itself (s_); the rest is filled here, then the sequence counter closes the
+  // update.
   void publish(const IsrTiming& timing, const AdcSample<T>& adc, const PollOutput& po,
                const DerivedParams<T>& d) {
     s_.gates = static_cast<std::uint8_t>(gates_);
     s_.trajectory_complete = s_.mode == Mode::kPosition && traj_.setpoint().complete;
     s_.isr_cycles = timing.cycles_used_last;
-    s_.torque_Nm = d.kt_Nm_A * i_meas_.q;
-    s_.i_d_A = i_meas_.d;
-    s_.i_q_A = i_meas_.q;
-    s_.i_d_ref_A = i_ref_.d;
-    s_.i_q_ref_A = i_ref_.q;
-    s_.v_d_V = v_out_.d;
-    s_.v_q_V = v_out_.q;
+    s_.torque_Nm = d.kt_Nm_A * s_.i_q_A;
     s_.temperature_C = adc.temperature_C;
     s_.motor_temperature_estimate_C = po.model_temperature_C;
     s_.control_position_rev = traj_.setpoint().position_rev;
@@ -453,7 +469,8 @@ class Servo {
   DoubleBuffer<ServoCommand<T>> cmd_buf_{};
   DoubleBuffer<PollOutput> poll_buf_{};
   Published<ServoStatus<T>> status_buf_{};
-  // The ISR's state that is also status lives in the published value itself: no copy per step.
+  // The ISR's state that is also status lives in the published value itself: no
+  // copy per step.
   ServoStatus<T>& s_ = status_buf_.isr_value();
 
   // Main-loop state.
@@ -464,16 +481,8 @@ class Servo {
   control::PeakCurrentConfig<T> peak_cfg_{};
 
   // ISR state.
-  struct Geometry {  // what the electrical angle is computed from
-    int pole_pairs = 0;
-    bool invert = false;
-    T encoder_offset_rev = T(0);
-    std::uint32_t encoder_cpr = 0;
-    bool operator==(const Geometry&) const = default;
-  };
-  Geometry geometry_{};  // of the derived values applied last
   foc::CurrentLoop<T> current_loop_{};
-  foc::FieldWeakening<T> fw_{};
+  foc::FieldWeakening<T> field_weakening_{};
   control::EncoderPll<T> pll_{};
   control::TrajectoryLimiter<T> traj_{};
   control::TrajectoryLimits<T> limits_{};
@@ -482,16 +491,14 @@ class Servo {
   Gates gates_ = Gates::kOff;
   std::uint32_t last_command_isr_ = 0;
   std::uint32_t watchdog_periods_ = 0;
-  bool timeout_freewheel_ = false;  // what mode 11 does this time: gates off, or damping
-  T theta_e_rad_ = T(0);
-  foc::SinCos<T> sc_{T(0), T(1)};
-  foc::Dq<T> i_meas_{};
-  foc::Dq<T> i_ref_{};
-  foc::Dq<T> v_out_{};
+  bool timeout_freewheel_ = false;                // what mode 11 does this time: gates off, or damping
+  foc::FocAngle<T> angle_{};                      // electrical angle, its sin/cos and speed, from
+                                                  // the encoder this period
   control::CompensatedSum<T> target_position_{};  // advances at the commanded velocity
   bool target_position_finite_ = false;
   T target_velocity_rev_s_ = T(0);
-  T last_v_mag_V_ = T(0);
+  foc::Dq<T> last_loop_v_{};  // the current loop's voltage and limit last period
+                              // (field weakening)
   T last_v_limit_V_ = T(1);
 };
 

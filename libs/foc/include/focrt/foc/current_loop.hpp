@@ -1,7 +1,7 @@
 // The dq current controller run once per PWM period: a PI per axis, decoupling feed-forward from the dq
 // machine model, a voltage limit |V| <= ratio * Vbus/sqrt(3) with d-axis priority, and anti-windup tied to
-// that limit. It knows no hardware and no angle: the caller does Clarke/Park before and inverse Park/SVPWM
-// after (see foc_step.hpp). It must never output a voltage vector longer than the limit, and never
+// that limit. It knows no hardware and no angle: foc_step.hpp does Clarke/Park before it and inverse
+// Park/SVPWM after. It must never output a voltage vector longer than the limit, and never
 // allocate or block.
 //
 // Feed-forward uses the measured currents:  v_d = PI_d - w*Lq*iq,  v_q = PI_q + w*Ld*id + w*lambda
@@ -82,21 +82,55 @@ class CurrentLoop {
     config_ = config;
     pi_d_.configure(axis_config(config.kp_d, config.ki_d));
     pi_q_.configure(axis_config(config.kp_q, config.ki_q));
+    vmax_per_vbus_ = std::max(config.max_voltage_ratio, T(0)) * kInvSqrt3<T>;
+    ff_ld_ = config.decoupling ? config.ld_H : T(0);
+    ff_lq_ = config.decoupling ? config.lq_H : T(0);
+    ff_flux_ = config.decoupling ? config.flux_linkage_Wb : T(0);
+    back_calculation_ = config.anti_windup == AntiWindup::kBackCalculation;
     reset();
   }
   [[nodiscard]] const CurrentLoopConfig<T>& config() const { return config_; }
 
   // RT: one PWM period. Currents in A (amplitude-invariant dq, peak phase), omega electrical, vbus in V.
+  // The common case (back-calculation, every input finite, a bus >= 0) is one test and the straight
+  // arithmetic; anything else takes isr_update_checked(), which gives the same result where both apply.
   CurrentLoopOutput<T> isr_update(Dq<T> i_ref_A, Dq<T> i_meas_A, T omega_e_rad_s, T vbus_V) {
+    const T e_d = i_ref_A.d - i_meas_A.d;
+    const T e_q = i_ref_A.q - i_meas_A.q;
+    // Decoupling off leaves these coefficients zero (configure()).
+    const T ff_d = -omega_e_rad_s * (ff_lq_ * i_meas_A.q);
+    const T ff_q = omega_e_rad_s * (ff_ld_ * i_meas_A.d + ff_flux_);
+    const T vmax = vmax_per_vbus_ * vbus_V;
+    // A sum is finite only if every term is (an overflow merely takes the checked path).
+    if (!back_calculation_ || !(vmax >= T(0)) || !std::isfinite(e_d + e_q + ff_d + ff_q + vmax)) {
+      return isr_update_checked(i_ref_A, i_meas_A, omega_e_rad_s, vbus_V);
+    }
+    CurrentLoopOutput<T> out;
+    out.v_limit_V = vmax;
+    bool sat_d = false;
+    bool sat_q = false;
+    const T vd = pi_d_.isr_update_back_calculation(e_d, ff_d, -vmax, vmax, sat_d);
+    const T room = vmax * vmax - vd * vd;
+    const T vq_max = std::sqrt(room > T(0) ? room : T(0));
+    const T vq = pi_q_.isr_update_back_calculation(e_q, ff_q, -vq_max, vq_max, sat_q);
+    out.v_V = {vd, vq};
+    out.saturated = sat_d || sat_q;
+    return out;
+  }
+
+  // RT: the same step for any input: a NaN or infinite bus counts as 0 V, a non-finite speed drops the
+  // feed-forward, and each PI guards its own error and feed-forward (pi.hpp); every anti-windup mode.
+  [[gnu::noinline]] CurrentLoopOutput<T> isr_update_checked(Dq<T> i_ref_A, Dq<T> i_meas_A, T omega_e_rad_s,
+                                                            T vbus_V) {
     CurrentLoopOutput<T> out;
     const T vbus = std::isfinite(vbus_V) ? std::max(vbus_V, T(0)) : T(0);
-    const T vmax = std::max(config_.max_voltage_ratio, T(0)) * vbus * kInvSqrt3<T>;
+    const T vmax = vmax_per_vbus_ * vbus;
     out.v_limit_V = vmax;
     T ff_d = T(0);
     T ff_q = T(0);
-    if (config_.decoupling && std::isfinite(omega_e_rad_s)) {
-      ff_d = -omega_e_rad_s * config_.lq_H * i_meas_A.q;
-      ff_q = omega_e_rad_s * (config_.ld_H * i_meas_A.d + config_.flux_linkage_Wb);
+    if (std::isfinite(omega_e_rad_s)) {
+      ff_d = -omega_e_rad_s * (ff_lq_ * i_meas_A.q);
+      ff_q = omega_e_rad_s * (ff_ld_ * i_meas_A.d + ff_flux_);
     }
     const T vd = pi_d_.isr_update(i_ref_A.d - i_meas_A.d, ff_d, -vmax, vmax);
     const T vq_max = std::sqrt(std::max(vmax * vmax - vd * vd, T(0)));
@@ -137,6 +171,12 @@ class CurrentLoop {
   CurrentLoopConfig<T> config_{};
   Pi<T> pi_d_{};
   Pi<T> pi_q_{};
+  // From the configuration, so the step only multiplies.
+  T vmax_per_vbus_{};  // max(ratio, 0) / sqrt(3)
+  T ff_ld_{};          // decoupling coefficients, zero with decoupling off
+  T ff_lq_{};
+  T ff_flux_{};
+  bool back_calculation_ = true;
 };
 
 }  // namespace focrt::foc

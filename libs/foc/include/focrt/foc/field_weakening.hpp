@@ -1,9 +1,9 @@
 // Field weakening: when the current loop's voltage demand nears the inverter limit, an integrator drives
 // the d-current reference negative so that lambda_eff = lambda + L*id shrinks and the back-EMF leaves
-// headroom for i_q. Bounded by max_negative_id_A and by the current-limit circle (|I| <= Imax gives the
-// q-current limit). Also the steady-state analytic relations used to check it. The ISR part never
-// allocates; it must never push |id| beyond its bounds or produce an iq limit when |id| already uses the
-// whole current circle (the limit is then 0, never NaN).
+// headroom for i_q. Bounded by max_negative_id_A and by the current-limit circle (|I| <= Imax; what is
+// left for i_q is current_circle_q_limit_A). Also the steady-state analytic relations used to check it.
+// The ISR part never allocates; it must never push |id| beyond its bounds, and the q limit is 0, never
+// NaN, when |id| already uses the whole current circle.
 #pragma once
 
 #include <algorithm>
@@ -25,10 +25,16 @@ struct FieldWeakeningConfig {
 template <typename T>
 struct FieldWeakeningOutput {
   T id_ref_A{};         // id command plus the field-weakening contribution
-  T iq_limit_A{};       // sqrt(Imax^2 - id_ref^2)
   T id_weakening_A{};   // the integrator's contribution alone (<= 0)
   bool active = false;  // contribution is non-zero
 };
+
+// RT: the q-current limit sqrt(Imax^2 - id^2) that the current circle leaves beside id; 0 when |id| >= Imax.
+template <typename T>
+[[nodiscard]] inline T current_circle_q_limit_A(T max_current_A, T id_A) {
+  const T room = max_current_A * max_current_A - id_A * id_A;
+  return std::sqrt(room > T(0) ? room : T(0));
+}
 
 template <typename T>
 class FieldWeakening {
@@ -53,7 +59,6 @@ class FieldWeakening {
     }
     out.id_weakening_A = id_fw_;
     out.id_ref_A = std::clamp(id_command_A + id_fw_, id_floor, imax);
-    out.iq_limit_A = std::sqrt(std::max(imax * imax - out.id_ref_A * out.id_ref_A, T(0)));
     out.active = id_fw_ < T(0);
     return out;
   }

@@ -45,9 +45,13 @@ template <typename T>
 class Pi {
  public:
   Pi() = default;
-  explicit Pi(const PiConfig<T>& config) : config_(config) {}
+  explicit Pi(const PiConfig<T>& config) { configure(config); }
 
-  void configure(const PiConfig<T>& config) { config_ = config; }
+  void configure(const PiConfig<T>& config) {
+    config_ = config;
+    ki_ts_ = config.ki * config.ts_s;
+    kaw_ts_ = config.kaw_1_s * config.ts_s;
+  }
   [[nodiscard]] const PiConfig<T>& config() const { return config_; }
 
   void set_output_limits(T out_min, T out_max) {
@@ -71,7 +75,7 @@ class Pi {
       return last_output_;
     }
     const T p_term = config_.kp * error;
-    T integrator = integrator_ + config_.ki * config_.ts_s * error;
+    T integrator = integrator_ + ki_ts_ * error;
     if (config_.anti_windup == AntiWindup::kConditional) {
       // Judged on the output before this step's integration, so the output can still reach the limit;
       // integrating is always allowed when it moves the output back into range.
@@ -81,12 +85,27 @@ class Pi {
     const T unclamped = p_term + integrator + feed_forward;
     const T output = clamp_to(unclamped, lo, hi);
     if (config_.anti_windup == AntiWindup::kBackCalculation) {
-      integrator += config_.kaw_1_s * config_.ts_s * (output - unclamped);
+      integrator += kaw_ts_ * (output - unclamped);
     }
     integrator_ = integrator;
     last_unclamped_ = unclamped;
     last_output_ = output;
     saturated_ = output != unclamped;
+    return output;
+  }
+
+  // RT: one back-calculation sample with this step's limits, for a caller that has already checked that
+  // the error and the feed-forward are finite and lo <= hi: the arithmetic of isr_update() with
+  // AntiWindup::kBackCalculation, without its guards and mode switch (the current loop's common path).
+  // It updates the integrator and sets `saturated` (output != unclamped) only: saturated(), output() and
+  // unclamped_output() stay those of the last isr_update(), and the stored limits are left as they are.
+  T isr_update_back_calculation(T error, T feed_forward, T lo, T hi, bool& saturated) {
+    const T p_term = config_.kp * error;
+    const T integrator = integrator_ + ki_ts_ * error;
+    const T unclamped = p_term + integrator + feed_forward;
+    const T output = unclamped < lo ? lo : (hi < unclamped ? hi : unclamped);
+    integrator_ = integrator + kaw_ts_ * (output - unclamped);
+    saturated = output != unclamped;
     return output;
   }
 
@@ -113,6 +132,8 @@ class Pi {
   static T clamp_to(T x, T lo, T hi) { return std::min(std::max(x, lo), hi); }
 
   PiConfig<T> config_{};
+  T ki_ts_{};   // ki * ts, per sample
+  T kaw_ts_{};  // kaw * ts, per sample
   T integrator_{};
   T last_output_{};
   T last_unclamped_{};

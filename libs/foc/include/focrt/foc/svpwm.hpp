@@ -201,6 +201,43 @@ template <typename T>
   return out;
 }
 
+// The duties alone, for the ISR: what svpwm_duties() returns.
+template <typename T>
+struct SvpwmDuties {
+  Abc<T> duty{T(0.5), T(0.5), T(0.5)};
+  bool saturated = false;  // the vector lay outside the hexagon and was scaled onto it
+};
+
+// RT: the same min/max modulation reduced to the three duties (no sector, no on-times): for every vector
+// inside the hexagon the duties equal svpwm_min_max()'s; a vector outside it is scaled radially onto it,
+// as kClampHexagon does. An invalid bus (not > 0, NaN) gives 0.5 on every leg and is flagged; an infinite
+// one gives 0.5 unflagged (no voltage can be produced). For a finite v the duties never leave [0, 1]: |x -
+// mid| <= (hi - lo)/2, so with the span scaled to <= 1 every duty lies in [0, 1], and the factor just below 1
+// keeps the last-ulp rounding inside too, so no per-phase clamp is needed.
+template <typename T>
+[[nodiscard]] inline SvpwmDuties<T> svpwm_duties(const AlphaBeta<T>& v, T vbus_V) {
+  SvpwmDuties<T> out;
+  const T half_alpha = T(0.5) * v.alpha;
+  const T beta_term = kSqrt3Over2<T> * v.beta;
+  const T a = v.alpha;
+  const T b = -half_alpha + beta_term;
+  const T c = -half_alpha - beta_term;
+  const T hi = a < b ? (b < c ? c : b) : (a < c ? c : a);
+  const T lo = b < a ? (c < b ? c : b) : (c < a ? c : a);
+  const bool bus_ok = vbus_V > T(0);
+  const T inv_vbus = bus_ok ? T(1) / vbus_V : T(0);
+  T scale = inv_vbus * T(0.9999995);
+  const T span = (hi - lo) * inv_vbus;  // line-line demand as a fraction of the bus; the hexagon is <= 1
+  out.saturated = !bus_ok;
+  if (span > T(1)) {
+    scale = scale / span;
+    out.saturated = true;
+  }
+  const T mid = T(0.5) * (hi + lo);
+  out.duty = {T(0.5) + (a - mid) * scale, T(0.5) + (b - mid) * scale, T(0.5) + (c - mid) * scale};
+  return out;
+}
+
 // RT: sinusoidal PWM, no zero-sequence injection: duty_x = 0.5 + v_x/Vbus. Linear to |v| = Vbus/2;
 // beyond that the magnitude is clamped to Vbus/2 and flagged.
 template <typename T>

@@ -1,8 +1,9 @@
 // Winding temperature estimate (the seed's section-14 first-order model, with the cooling term made
 // dimensionally right) and linear current derating between a derate and a fault temperature (moteus
-// semantics). The ISR update is a few multiplies; the peak-allowance helper uses log and is for
-// configuration / supervision, not the ISR. The model must never be trusted above the temperatures its
-// parameters were identified for, and the derating must never return a scale outside [0, 1].
+// semantics). update() is a few multiplies, real-time safe (the firmware runs it in its 1 kHz main loop, the
+// supervisor on the host); the peak-allowance helper uses log and is for configuration / supervision. The
+// model must never be trusted above the temperatures its parameters were identified for, and the derating
+// must never return a scale outside [0, 1].
 //
 // C dT/dt = P_loss - (T - T_amb)/R_th, forward Euler at Ts:
 //   T[n] = T[n-1] + P*Ts/C - (T[n-1] - T_amb)*Ts/(R_th*C).
@@ -57,16 +58,16 @@ class ThermalModel {
   }
   [[nodiscard]] const ThermalConfig<T>& config() const { return config_; }
 
-  // RT: one step with a known loss power.
-  T isr_update_power(T loss_W) {
+  // RT: one step of ts_s with a known loss power.
+  T update_power(T loss_W) {
     const T c = config_.thermal_capacity_J_K;
     const T k = config_.ts_s / c;
     temperature_C_ += loss_W * k - (temperature_C_ - config_.ambient_C) * k / config_.thermal_resistance_K_W;
     return temperature_C_;
   }
 
-  // RT: one step from the dq currents (copper loss only).
-  T isr_update(T id_A, T iq_A) { return isr_update_power(copper_loss_W(config_.resistance_ohm, id_A, iq_A)); }
+  // RT: one step of ts_s from the dq currents (copper loss only).
+  T update(T id_A, T iq_A) { return update_power(copper_loss_W(config_.resistance_ohm, id_A, iq_A)); }
 
   void reset(T temperature_C) { temperature_C_ = temperature_C; }
   [[nodiscard]] T temperature_C() const { return temperature_C_; }

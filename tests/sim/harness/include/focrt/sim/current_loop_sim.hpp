@@ -1,6 +1,7 @@
 // Closed-loop current control of one simulated motor, as the firmware's ISR runs it: at each PWM period
-// boundary sample the phase-current ADC and the encoder, run libs/foc's FOC step (Clarke, Park, dq
-// CurrentLoop, inverse Park at the delay-compensated angle, SVPWM), and latch the duties for the NEXT
+// boundary sample the phase-current ADC and the encoder, run libs/foc's FOC step with the firmware's
+// policies (Clarke, Park, dq CurrentLoop, inverse Park at the delay-compensated angle, duties-only SVPWM;
+// foc_step.hpp), and latch the duties for the NEXT
 // period, while the plant runs the period with the duties computed one period earlier (the one-period
 // computation delay of a real MCU). Plus the measurements the sim tests and focrt-demo report: step
 // metrics and the closed-loop frequency response by lock-in detection. Host-only test/demo harness: it
