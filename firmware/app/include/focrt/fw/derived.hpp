@@ -33,6 +33,9 @@ struct DerivedParams {
   foc::CurrentLoopConfig<T> current_loop{};
   foc::FieldWeakeningConfig<T> field_weakening{};
   control::PositionGains<T> position_gains{};
+  // motor.poles > 0 (0: not configured) and R, L, Kv, encoder cpr usable: the servo refuses a driving
+  // mode otherwise (fault 36), and nothing below that depends on them is derived.
+  bool motor_configured = false;
   int pole_pairs = 1;
   T pole_pairs_signed = T(1);  // pole pairs, negative with motor.invert: electrical turns per encoder turn
   T flux_linkage_Wb = T(0);
@@ -59,6 +62,11 @@ struct DerivedParams {
   foc::FocStepConfig<T> foc_step{};  // the libs/foc step's policies and its delay compensation
 };
 
+template <typename T>
+constexpr bool motor_constant_usable(T v) {
+  return std::isfinite(v) && v > T(0);
+}
+
 // Not RT. Empty when the configuration is inconsistent (or a field is out of range).
 template <typename T>
 [[nodiscard]] std::optional<DerivedParams<T>> derive(const ServoConfig<T>& c) {
@@ -73,25 +81,30 @@ template <typename T>
   d.ts_s = T(1) / c.pwm_rate_Hz;
   d.pole_pairs = c.motor_poles / 2;
   d.pole_pairs_signed = c.motor_invert ? -T(d.pole_pairs) : T(d.pole_pairs);
-  d.flux_linkage_Wb = foc::flux_linkage_from_kv(c.motor_kv_rpm_V, d.pole_pairs);
-  d.kt_Nm_A = foc::torque_constant_Nm_A(d.pole_pairs, d.flux_linkage_Wb);
-  d.inv_kt_A_Nm = T(1) / d.kt_Nm_A;
-  d.rev_s_to_rad_s_e = T(2) * foc::kPi<T> * T(d.pole_pairs);
-  // Gains for the SAMPLED loop as the ISR runs it (zero-order hold, one period between sampling and the
-  // voltage taking effect): the -3 dB bandwidth is then the configured one. The continuous-time formula
-  // kp = 2π·bw·L would measure ≈ 1.3·bw at 1 kHz / 40 kHz (docs/seed-discrepancies.md).
-  const auto g = foc::current_pi_gains_for_sampled_bandwidth(c.motor_inductance_H, c.motor_resistance_ohm,
-                                                             c.current_bw_Hz, d.ts_s, kLoopDelayPeriods);
-  if (!g) return std::nullopt;
-  d.current_crossover_Hz = foc::current_loop_bandwidth_Hz(g->kp, c.motor_inductance_H);
-  auto cl = foc::current_loop_config_from_bandwidth(c.motor_resistance_ohm, c.motor_inductance_H,
-                                                    c.motor_inductance_H, d.flux_linkage_Wb, d.ts_s,
-                                                    d.current_crossover_Hz);
-  if (!cl) return std::nullopt;
-  if (!std::isnan(c.pid_dq_kp_V_A)) cl->kp_d = cl->kp_q = c.pid_dq_kp_V_A;
-  if (!std::isnan(c.pid_dq_ki_V_A_s)) cl->ki_d = cl->ki_q = c.pid_dq_ki_V_A_s;
-  cl->max_voltage_ratio = c.max_voltage_ratio;
-  d.current_loop = *cl;
+  d.motor_configured = d.pole_pairs > 0 && motor_constant_usable(c.motor_resistance_ohm) &&
+                       motor_constant_usable(c.motor_inductance_H) &&
+                       motor_constant_usable(c.motor_kv_rpm_V) && c.encoder_cpr > 0;
+  if (d.motor_configured) {
+    d.flux_linkage_Wb = foc::flux_linkage_from_kv(c.motor_kv_rpm_V, d.pole_pairs);
+    d.kt_Nm_A = foc::torque_constant_Nm_A(d.pole_pairs, d.flux_linkage_Wb);
+    d.inv_kt_A_Nm = T(1) / d.kt_Nm_A;
+    d.rev_s_to_rad_s_e = T(2) * foc::kPi<T> * T(d.pole_pairs);
+    // Gains for the SAMPLED loop as the ISR runs it (zero-order hold, one period between sampling and the
+    // voltage taking effect): the -3 dB bandwidth is then the configured one. The continuous-time formula
+    // kp = 2π·bw·L would measure ≈ 1.3·bw at 1 kHz / 40 kHz (docs/seed-discrepancies.md).
+    const auto g = foc::current_pi_gains_for_sampled_bandwidth(c.motor_inductance_H, c.motor_resistance_ohm,
+                                                               c.current_bw_Hz, d.ts_s, kLoopDelayPeriods);
+    if (!g) return std::nullopt;
+    d.current_crossover_Hz = foc::current_loop_bandwidth_Hz(g->kp, c.motor_inductance_H);
+    auto cl = foc::current_loop_config_from_bandwidth(c.motor_resistance_ohm, c.motor_inductance_H,
+                                                      c.motor_inductance_H, d.flux_linkage_Wb, d.ts_s,
+                                                      d.current_crossover_Hz);
+    if (!cl) return std::nullopt;
+    if (!std::isnan(c.pid_dq_kp_V_A)) cl->kp_d = cl->kp_q = c.pid_dq_kp_V_A;
+    if (!std::isnan(c.pid_dq_ki_V_A_s)) cl->ki_d = cl->ki_q = c.pid_dq_ki_V_A_s;
+    cl->max_voltage_ratio = c.max_voltage_ratio;
+    d.current_loop = *cl;
+  }
   d.field_weakening.enabled = c.fw_enable;
   d.field_weakening.voltage_threshold_ratio = c.fw_threshold;
   d.field_weakening.gain_A_s = c.fw_gain_A_s;

@@ -1,19 +1,14 @@
-// The servo: the whole motor-control law of one axis, written against the
-// hardware layer H (a type satisfying Hal<H, T>) and nothing else, so the MCU
-// board and the SIL plant run the same code.
-//   isr_step()  RT, once per PWM period: sensors → encoder/PLL → Clarke/Park →
-//   safety → watchdog → mode
-//               logic → Id/Iq refs → the libs/foc FOC step (foc_step.hpp with
-//               its default policies: dq current loop → delay compensation →
-//               inverse Park → SVPWM) → duties.
-//   poll()      main loop: thermal model, I²t peak budget, derived values;
-//   never touches the hardware. command()   main loop: hands a command to the
-//   ISR through a double buffer (swapped at a period start). status()    main
-//   loop: a consistent copy of what the ISR published last.
-// Faults latch, put the gates off (freewheel) in the ISR that detects them, and
-// clear only on a stop command. The servo must never enable the gates in mode 0
-// or 1, never brake unless mode 15 is commanded, and never use double on the
-// MCU (T = float there).
+// The servo: the whole motor-control law of one axis, written against the hardware layer H (a type
+// satisfying Hal<H, T>) and nothing else, so the MCU board and the SIL plant run the same code.
+//   isr_step()  RT, once per PWM period: sensors → encoder/PLL → Clarke/Park → safety → watchdog → mode
+//               logic → Id/Iq refs → the libs/foc FOC step (foc_step.hpp with its default policies: dq
+//               current loop → delay compensation → inverse Park → SVPWM) → duties.
+//   poll()      main loop: thermal model, I²t peak budget, derived values; never touches the hardware.
+//   command()   main loop: hands a command to the ISR through a double buffer (swapped at a period start).
+//   status()    main loop: a consistent copy of what the ISR published last.
+// Faults latch, put the gates off (freewheel) in the ISR that detects them, and clear only on a stop
+// command. The servo must never enable the gates in mode 0 or 1, never brake unless mode 15 is
+// commanded, and never use double on the MCU (T = float there).
 #pragma once
 
 #include <algorithm>
@@ -59,8 +54,7 @@ class Servo {
   Servo(const Servo&) = delete;  // s_ refers into this object's own status buffer
   Servo& operator=(const Servo&) = delete;
 
-  // Not RT. Validates, derives, and hands the derived values to the ISR; false
-  // leaves everything unchanged.
+  // Not RT. Validates, derives, and hands the derived values to the ISR; false leaves everything unchanged.
   [[nodiscard]] bool configure(const ServoConfig<T>& cfg) {
     const auto d = derive(cfg);
     if (!d) return false;
@@ -83,8 +77,7 @@ class Servo {
     return true;
   }
 
-  // Not RT. conf set: one key, validated against the schema and the whole
-  // configuration.
+  // Not RT. conf set: one key, validated against the schema and the whole configuration.
   [[nodiscard]] ConfigSetResult set_config_value(const char* key, float value) {
     ServoConfig<T> c = config_;
     const ConfigSetResult r = config_set(c, key, value);
@@ -127,8 +120,7 @@ class Servo {
     const AdcSample<T> adc = hal_.isr_read_adc();
     const bool encoder_ok = isr_encoder(hal_.isr_read_encoder(), d);
 
-    // Currents in the firmware's phase frame (invert swaps b and c), measured
-    // in dq at the sampled angle.
+    // Currents in the firmware's phase frame (invert swaps b and c), measured in dq at the sampled angle.
     const T ia = adc.i_a_A;
     const T ib = d.invert ? adc.i_c_A : adc.i_b_A;
     const T ic = d.invert ? adc.i_b_A : adc.i_c_A;
@@ -141,8 +133,7 @@ class Servo {
     if (new_command) handle_command(cmd_buf_.isr_current(), d);
     isr_safety(adc, ia, ib, ic, encoder_ok, timing, po, d);
 
-    // Current limit: the I²t budget, derated by the worse of the thermal model
-    // and the measured temperature.
+    // Current limit: the I²t budget, derated by the worse of the thermal model and the measured temperature.
     const T measured_derate =
         adc.temperature_C <= d.derate_temperature_C
             ? T(1)
@@ -195,8 +186,7 @@ class Servo {
         iq_cmd = position_torque(cmd, d) * d.inv_kt_A_Nm;
         drive_current = true;
         break;
-      default:  // a mode the servo does not implement is never entered
-                // (handle_command ignores it)
+      default:  // a mode the servo does not implement is never entered (handle_command ignores it)
         break;
     }
     if (drive_current) run_current(id_cmd, iq_cmd, i_meas, d);
@@ -208,6 +198,13 @@ class Servo {
 
   void apply_derived() {
     const DerivedParams<T>& d = derived_buf_.isr_current();
+    // A new motor or encoder geometry under a driving mode would make the electrical angle jump: fault 41, as
+    // moteus faults when its position configuration changes while it drives (36 if the motor is unusable).
+    const Geometry g{d.pole_pairs, d.invert, d.encoder_offset_rev, d.encoder_cpr};
+    if (is_active(s_.mode) && s_.mode != Mode::kBrake && !(g == geometry_)) {
+      enter_fault(d.motor_configured ? Fault::kConfigChanged : Fault::kMotorNotConfigured);
+    }
+    geometry_ = g;
     const foc::Dq<T> integ{current_loop_.pi_d().integrator(), current_loop_.pi_q().integrator()};
     current_loop_.configure(d.current_loop);
     current_loop_.reset(integ);  // a gain change is bumpless
@@ -225,9 +222,8 @@ class Servo {
     poll_buf_.write(po);
   }
 
-  // RT: the encoder sample through the PLL (position, velocity) and the
-  // electrical angle from the raw count (no filter lag); false on a loss or a
-  // jump no real motion could make.
+  // RT: the encoder sample through the PLL (position, velocity) and the electrical angle from the raw
+  // count (no filter lag); false on a loss or a jump no real motion could make.
   [[gnu::always_inline]] bool isr_encoder(const EncoderSample& enc, const DerivedParams<T>& d) {
     bool ok = enc.valid;
     if (enc.valid) {
@@ -251,15 +247,14 @@ class Servo {
     return ok && pll_started_;
   }
 
-  // RT: the fault checks in the seed's section-14 order, whenever the gates may
-  // be on, then the command watchdog.
+  // RT: the fault checks in the seed's section-14 order, whenever the gates may be on, then the command
+  // watchdog.
   [[gnu::always_inline]] void isr_safety(const AdcSample<T>& adc, T ia, T ib, T ic, bool encoder_ok,
                                          const IsrTiming& timing, const PollOutput& po,
                                          const DerivedParams<T>& d) {
     if (is_active(s_.mode)) {
       Fault f = Fault::kNone;
-      // Each phase compared on its own so a NaN sample trips too (the
-      // comparator model).
+      // Each phase compared on its own so a NaN sample trips too (the comparator model).
       if (!(std::fabs(ia) <= d.trip_A && std::fabs(ib) <= d.trip_A && std::fabs(ic) <= d.trip_A)) {
         f = Fault::kMotorDriver;
       } else if (adc.temperature_C >= d.fault_temperature_C || po.model_over_temperature) {
@@ -284,9 +279,8 @@ class Servo {
     if (watchdog_periods_ != 0 && (s_.mode == Mode::kCurrent || s_.mode == Mode::kVoltageDq ||
                                    s_.mode == Mode::kPosition || s_.mode == Mode::kZeroVelocity)) {
       if (s_.isr_count - last_command_isr_ > watchdog_periods_) {
-        // Position-family modes damp as moteus does (servo.timeout_mode); a
-        // host that stopped sending raw current or voltage commands gets the
-        // seed's reaction, gates off.
+        // Position-family modes damp as moteus does (servo.timeout_mode); a host that stopped sending raw
+        // current or voltage commands gets the seed's reaction, gates off.
         timeout_freewheel_ = !(s_.mode == Mode::kPosition || s_.mode == Mode::kZeroVelocity) ||
                              d.timeout_behaviour == TimeoutBehaviour::kFreewheel;
         s_.mode = Mode::kPositionTimeout;
@@ -307,11 +301,17 @@ class Servo {
     if (s_.mode == Mode::kFault || s_.mode == Mode::kPositionTimeout) return;
     const Mode prev = s_.mode;
     switch (cmd.mode) {
-      case Mode::kBrake:
       case Mode::kVoltageDq:
       case Mode::kCurrent:
       case Mode::kPosition:
       case Mode::kZeroVelocity:
+        if (!d.motor_configured) {  // as moteus: no drive without pole pairs and motor constants
+          enter_fault(Fault::kMotorNotConfigured);
+          return;
+        }
+        s_.mode = cmd.mode;
+        break;
+      case Mode::kBrake:
         s_.mode = cmd.mode;
         break;
       default:
@@ -345,8 +345,7 @@ class Servo {
     }
   }
 
-  // RT: torque from the position / impedance law (damping only in zero-velocity
-  // and timeout modes).
+  // RT: torque from the position / impedance law (damping only in zero-velocity and timeout modes).
   [[gnu::always_inline]] T position_torque(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
     control::PositionInput<T> in;
     in.position_rev = s_.position_rev;
@@ -375,8 +374,7 @@ class Servo {
     const auto out = law_.isr_update(g, in, d.ts_s);
     T torque = out.torque_Nm;
     if (out.limited) s_.limit = Limit::kMaxTorque;
-    // Past the velocity limit, no torque in the direction of motion (braking is
-    // still allowed).
+    // Past the velocity limit, no torque in the direction of motion (braking is still allowed).
     if (std::fabs(s_.velocity_rev_s) > d.max_velocity_rev_s && torque * s_.velocity_rev_s > T(0)) {
       torque = T(0);
       s_.limit = Limit::kVelocity;
@@ -385,15 +383,13 @@ class Servo {
     return torque;
   }
 
-  // RT: dq references through the limits (flux braking, field weakening, the
-  // current circle), then the libs/foc step after Park: current loop, delay
-  // compensation, inverse Park, SVPWM.
+  // RT: dq references through the limits (flux braking, field weakening, the current circle), then the
+  // libs/foc step after Park: current loop, delay compensation, inverse Park, SVPWM.
   [[gnu::always_inline]] void run_current(T id_cmd, T iq_cmd, const foc::Dq<T>& i_meas,
                                           const DerivedParams<T>& d) {
     const T lim = s_.current_limit_A;
     T id = id_cmd;
-    // Flux braking: bus above the threshold → d current that burns the
-    // regenerated power in the winding.
+    // Flux braking: bus above the threshold → d current that burns the regenerated power in the winding.
     if (s_.vbus_V > d.flux_brake_min_voltage_V) {
       id -= (s_.vbus_V - d.flux_brake_min_voltage_V) * d.inv_flux_brake_resistance_S;
       s_.limit = Limit::kFluxBraking;
@@ -447,9 +443,8 @@ class Servo {
     law_.reset();
   }
 
-  // RT: most of the status is the ISR's own state, kept in the published value
-  // itself (s_); the rest is filled here, then the sequence counter closes the
-  // update.
+  // RT: most of the status is the ISR's own state, kept in the published value itself (s_); the rest is
+  // filled here, then the sequence counter closes the update.
   void publish(const IsrTiming& timing, const AdcSample<T>& adc, const PollOutput& po,
                const DerivedParams<T>& d) {
     s_.gates = static_cast<std::uint8_t>(gates_);
@@ -469,8 +464,7 @@ class Servo {
   DoubleBuffer<ServoCommand<T>> cmd_buf_{};
   DoubleBuffer<PollOutput> poll_buf_{};
   Published<ServoStatus<T>> status_buf_{};
-  // The ISR's state that is also status lives in the published value itself: no
-  // copy per step.
+  // The ISR's state that is also status lives in the published value itself: no copy per step.
   ServoStatus<T>& s_ = status_buf_.isr_value();
 
   // Main-loop state.
@@ -481,6 +475,14 @@ class Servo {
   control::PeakCurrentConfig<T> peak_cfg_{};
 
   // ISR state.
+  struct Geometry {  // what the electrical angle is computed from
+    int pole_pairs = 0;
+    bool invert = false;
+    T encoder_offset_rev = T(0);
+    std::uint32_t encoder_cpr = 0;
+    bool operator==(const Geometry&) const = default;
+  };
+  Geometry geometry_{};  // of the derived values applied last
   foc::CurrentLoop<T> current_loop_{};
   foc::FieldWeakening<T> field_weakening_{};
   control::EncoderPll<T> pll_{};
@@ -491,14 +493,12 @@ class Servo {
   Gates gates_ = Gates::kOff;
   std::uint32_t last_command_isr_ = 0;
   std::uint32_t watchdog_periods_ = 0;
-  bool timeout_freewheel_ = false;                // what mode 11 does this time: gates off, or damping
-  foc::FocAngle<T> angle_{};                      // electrical angle, its sin/cos and speed, from
-                                                  // the encoder this period
+  bool timeout_freewheel_ = false;  // what mode 11 does this time: gates off, or damping
+  foc::FocAngle<T> angle_{};        // electrical angle, its sin/cos and speed, from the encoder this period
   control::CompensatedSum<T> target_position_{};  // advances at the commanded velocity
   bool target_position_finite_ = false;
   T target_velocity_rev_s_ = T(0);
-  foc::Dq<T> last_loop_v_{};  // the current loop's voltage and limit last period
-                              // (field weakening)
+  foc::Dq<T> last_loop_v_{};  // the current loop's voltage and limit last period (field weakening)
   T last_v_limit_V_ = T(1);
 };
 
