@@ -1,7 +1,8 @@
 // The stack benchmark: sim_quadruped.yaml (12 motors, 2 buses) at 1 kHz under `focrt launch`, then,
 // in the same run and on the same private RouDi, a bare iceoryx three-hop chain of the same message types
-// and sizes (MotorStates → JointCommands → MotorCommands) with the same priorities and CPUs, woken the same
-// way (a 1 kHz clock_nanosleep timer, then WaitSets; no busy polling). Both latencies are measured the same
+// and sizes (MotorStates → JointCommands → MotorCommands) on the same ports (the processes' *_ports.hpp
+// declarations) with the same priorities and CPUs, woken the same way (a 1 kHz clock_nanosleep timer, then
+// WaitSets; no busy polling). Both latencies are measured the same
 // way, from the messages' own timestamps: MotorCommands.publish_time_ns − publish time of the MotorStates
 // it answers (the moment the vetted command becomes visible to the transport minus the moment the states
 // did). Prints p50/p99/p99.9/max of both and their ratio, the transport's cycle jitter (wake-up lateness),
@@ -22,9 +23,11 @@
 #include <thread>
 #include <vector>
 
+#include "can_transport_ports.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
+#include "focrt/ipc/ports.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
@@ -35,6 +38,8 @@
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/stack_tools/launcher.hpp"
 #include "focrt/stack_tools/stack_probe.hpp"
+#include "impedance_ports.hpp"
+#include "supervisor_ports.hpp"
 
 namespace fi = focrt::interfaces;
 namespace ipc = focrt::ipc;
@@ -83,9 +88,9 @@ int chain_node(const std::string& node) {
     return 1;
   }
   if (node == "a") {
-    auto pub = ipc::Publisher<fi::MotorStates>::create(kChainRobot);
+    auto pub = ipc::create_publisher(kChainRobot, focrt::can_transport_ports::kMotorStates);
     if (!pub) return 1;
-    (void)rt::setup_realtime(rt_of("focrt-can-transport"));
+    (void)rt::setup_realtime(rt_of(focrt::can_transport_ports::kProcess));
     rt::PeriodicLoop loop(1'000'000);
     std::uint64_t seq = 0;
     loop.run([&](const rt::CycleInfo& c) {
@@ -99,11 +104,11 @@ int chain_node(const std::string& node) {
     return 0;
   }
   if (node == "b") {
-    auto sub = ipc::Subscriber<fi::MotorStates>::create(kChainRobot);
-    auto pub = ipc::Publisher<fi::JointCommands>::create(kChainRobot);
+    auto sub = ipc::create_subscriber(kChainRobot, focrt::impedance_ports::kMotorStates);
+    auto pub = ipc::create_publisher(kChainRobot, focrt::impedance_ports::kJointCommands);
     auto w = ipc::Waiter::create();
     if (!sub || !pub || !w || !w->attach(*sub)) return 1;
-    (void)rt::setup_realtime(rt_of("focrt-impedance"));
+    (void)rt::setup_realtime(rt_of(focrt::impedance_ports::kProcess));
     rt::DataTriggeredLoop loop(100'000'000, 1'000'000);
     fi::MotorStates ms;
     std::uint64_t seq = 0;
@@ -123,11 +128,11 @@ int chain_node(const std::string& node) {
         [](const rt::DataCycleInfo&) {});
     return 0;
   }
-  auto sub = ipc::Subscriber<fi::JointCommands>::create(kChainRobot);
-  auto pub = ipc::Publisher<fi::MotorCommands>::create(kChainRobot);
+  auto sub = ipc::create_subscriber(kChainRobot, focrt::supervisor_ports::kJointCommands);
+  auto pub = ipc::create_publisher(kChainRobot, focrt::supervisor_ports::kMotorCommands);
   auto w = ipc::Waiter::create();
   if (!sub || !pub || !w || !w->attach(*sub)) return 1;
-  (void)rt::setup_realtime(rt_of("focrt-supervisor"));
+  (void)rt::setup_realtime(rt_of(focrt::supervisor_ports::kProcess));
   rt::DataTriggeredLoop loop(100'000'000, 1'000'000);
   fi::JointCommands jc;
   std::uint64_t seq = 0;
@@ -266,10 +271,9 @@ int main(int argc, char** argv) {
   launch.stop_all(std::chrono::milliseconds(10000));
 
   // ---- part 2: the bare chain, same RouDi, same priorities and CPUs.
-  ipc::SubscriberOptions deep;
-  deep.queue_capacity = 256;
-  auto chain_states = ipc::Subscriber<fi::MotorStates>::create(kChainRobot, deep);
-  auto chain_cmds = ipc::Subscriber<fi::MotorCommands>::create(kChainRobot, deep);
+  const ipc::SubscriberOptions deep{.queue_capacity = 256};
+  auto chain_states = ipc::subscribe_to(kChainRobot, focrt::can_transport_ports::kMotorStates, deep);
+  auto chain_cmds = ipc::subscribe_to(kChainRobot, focrt::supervisor_ports::kMotorCommands, deep);
   if (!chain_states || !chain_cmds) return 1;
   fr::ProcessGroup chain;
   const std::string self = fr::self_directory() + "/bench_stack";
