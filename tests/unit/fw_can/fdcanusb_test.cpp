@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "focrt/fw/can/host/line_session.hpp"
+#include "fw_can_test_util.hpp"
 
 using namespace focrt::fw::can::host;
 using focrt::can::Frame;
@@ -171,15 +172,9 @@ TEST(FdcanusbSend, MalformedCommandsGetTheAdaptersReasons) {
 }
 
 TEST(FdcanusbRcv, FormatsAsTheFdcanusbReportsFrames) {
-  Frame f;
-  f.id = 0x100;
+  constexpr std::uint8_t kPayload[] = {0x21, 0x00, 0x0a};
+  Frame f = fwcan_test::frame_of(0x100, kPayload);  // FD with bit-rate switch
   f.extended = true;
-  f.fd = true;
-  f.brs = true;
-  f.len = 3;
-  f.data[0] = 0x21;
-  f.data[1] = 0x00;
-  f.data[2] = 0x0a;
   EXPECT_EQ(format_rcv_line(f), "rcv 0100 21000A E B F r");
   Frame g;
   g.id = 0x7;

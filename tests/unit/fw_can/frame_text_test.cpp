@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fw_can_test_util.hpp"
+
 using namespace focrt::fw::can::host;
 
 TEST(FwCanFrameText, ParsesACandumpLogLine) {
@@ -55,15 +57,8 @@ TEST(FwCanFrameText, ErrorsNameTheLineAndTheField) {
 }
 
 TEST(FwCanFrameText, FormatsRepliesInTheInputStyle) {
-  focrt::can::Frame f;
-  f.id = 0x100;
-  f.extended = false;
-  f.fd = true;
-  f.brs = true;
-  f.len = 3;
-  f.data[0] = 0x21;
-  f.data[1] = 0x00;
-  f.data[2] = 0x0a;
+  constexpr std::uint8_t kPayload[] = {0x21, 0x00, 0x0a};
+  const focrt::can::Frame f = fwcan_test::frame_of(0x100, kPayload);  // standard id, FD with bit-rate switch
   const std::string candump = format_frame_line(LineStyle::kCandump, f, 1500000, "can0");
   // can-utils prints ten-digit seconds and upper-case hex.
   EXPECT_EQ(candump, "(0000000001.500000) can0 100##121000A");
