@@ -223,6 +223,19 @@ TEST(PortGraph, TelemetryObservesEveryLoopStatsPublished) {
   }
 }
 
+// SimTruth is the simulator's ground truth for tests and figures: no process of the stack may read it (a
+// controller that did would be cheating).
+TEST(PortGraph, NoProcessReadsTheSimulatorsTruth) {
+  for (const Process& p : stack()) {
+    for (std::size_t i = 0; i < p.ports.count; ++i) {
+      const PortInfo& port = p.ports.ports[i];
+      if (port.direction != PortDirection::kPublish) {
+        EXPECT_NE(port.type, &MessageTypeTag<sim::SimTruth>::kId) << p.ports.process << " reads SimTruth";
+      }
+    }
+  }
+}
+
 // The processes create their ports only from their headers: no iceoryx port, observer reader or depth is
 // written out anywhere else in apps/.
 TEST(PortGraph, NoPortIsCreatedInAppsOutsideTheDeclarations) {
