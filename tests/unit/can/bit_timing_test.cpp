@@ -7,6 +7,17 @@
 namespace focrt::can {
 namespace {
 
+// A CAN FD frame with a standard id, `len` data bytes all equal to `fill` (0x55: alternating bits).
+Frame fd_frame(std::uint32_t id, bool brs, std::uint8_t len = 0, std::uint8_t fill = 0x55) {
+  Frame f;
+  f.id = id;
+  f.fd = true;
+  f.brs = brs;
+  f.len = len;
+  f.data.fill(fill);
+  return f;
+}
+
 // Hand computation: standard id 0, no data. The stuffed region SOF..CRC is 1+11+1+1+1+4 = 19 zero bits plus a
 // CRC-15 of all-zero input, which is 0 (init 0): 34 zeros, so a stuff bit after every fifth zero = 6 stuff
 // bits. Then CRC delimiter, ACK, ACK delimiter, 7 EOF, 3 intermission = 13 bits. 34 + 6 + 13 = 53 bits.
@@ -49,12 +60,7 @@ TEST(BitTiming, ExtendedClassicWorstCaseIs160Bits) {
 // CRC delimiter + ACK + ACK delimiter + EOF 7 + intermission 3 = 13. Data phase: ESI + DLC 4 + 64 data bits
 // + fixed-stuffed stuff count and CRC-17 (4 + 17 bits + 6 fixed stuff bits = 27) = 96 bits at 5 Mbit/s.
 TEST(BitTiming, AlternatingFdFrameWithBrsMatchesHandCount) {
-  Frame f;
-  f.id = 0x555;
-  f.fd = true;
-  f.brs = true;
-  f.len = 8;
-  f.data.fill(0x55);
+  const Frame f = fd_frame(0x555, /*brs=*/true, 8);
   const FrameBits b = frame_bits(f);
   EXPECT_EQ(b.stuff_bits, 0U);
   EXPECT_EQ(b.fixed_stuff_bits, 6U);
@@ -67,10 +73,7 @@ TEST(BitTiming, AlternatingFdFrameWithBrsMatchesHandCount) {
 // ESI 0 + DLC 0000 are five zeros -> one stuff bit in the data phase.
 // Nominal 17 + 2 + 13 = 32; data 5 + 1 + 27 = 33 bits.
 TEST(BitTiming, StuffBitsAreChargedToThePhaseTheyAreSentIn) {
-  Frame f;
-  f.id = 0x7ff;
-  f.fd = true;
-  f.brs = true;
+  const Frame f = fd_frame(0x7ff, /*brs=*/true);
   const FrameBits b = frame_bits(f);
   EXPECT_EQ(b.stuff_bits, 3U);
   EXPECT_EQ(b.nominal_bits, 32U);
@@ -79,21 +82,12 @@ TEST(BitTiming, StuffBitsAreChargedToThePhaseTheyAreSentIn) {
 }
 
 TEST(BitTiming, FdFrameWithoutBrsRunsEntirelyAtTheNominalRate) {
-  Frame f;
-  f.id = 0x555;
-  f.fd = true;
-  f.len = 8;
-  f.data.fill(0x55);
+  const Frame f = fd_frame(0x555, /*brs=*/false, 8);
   EXPECT_EQ(frame_duration_ns(f, BitTiming{}), (30 + 96) * 1000);
 }
 
 TEST(BitTiming, LongFdFramesUseCrc21WithSevenFixedStuffBits) {
-  Frame f;
-  f.id = 0x555;
-  f.fd = true;
-  f.brs = true;
-  f.len = 20;
-  f.data.fill(0x55);
+  const Frame f = fd_frame(0x555, /*brs=*/true, 20);
   const FrameBits b = frame_bits(f);
   EXPECT_EQ(b.fixed_stuff_bits, 7U);
   // ESI + DLC + 160 data bits + 4 + 21 + 7.
@@ -119,12 +113,7 @@ TEST(BitTiming, RandomFdFramesNeverExceedTheWorstCase) {
 
 TEST(BusTimeline, BackToBackFramesArriveOneFrameTimeApartAndLoadTheBusFully) {
   BusTimeline t;
-  Frame f;
-  f.id = 0x555;
-  f.fd = true;
-  f.brs = true;
-  f.len = 8;
-  f.data.fill(0x55);
+  const Frame f = fd_frame(0x555, /*brs=*/true, 8);
   const std::int64_t d = 30'000 + 96 * 200;
   const std::int64_t a1 = t.schedule(f, 0);
   const std::int64_t a2 = t.schedule(f, 0);

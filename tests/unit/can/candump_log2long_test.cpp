@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "focrt/can/candump.hpp"
+#include "random_frame.hpp"
 
 namespace focrt::can {
 namespace {
@@ -68,14 +69,7 @@ TEST(CandumpInterop, Log2longReadsFocrtLogsAsFocrtsReaderDoes) {
       r.error.classes = error_class::kBusOff | error_class::kController;
       r.error.data[1] = controller_status::kTxPassive;
     } else {
-      Frame& f = r.frame;
-      f.extended = (rng() & 1) != 0;
-      f.id = rng() & (f.extended ? kMaxExtendedId : kMaxStandardId);
-      f.fd = (rng() & 1) != 0;
-      f.brs = f.fd && (rng() & 1) != 0;
-      f.len =
-          f.fd ? dlc_to_length(static_cast<std::uint8_t>(rng() % 16)) : static_cast<std::uint8_t>(rng() % 9);
-      for (int k = 0; k < f.len; ++k) f.data[k] = static_cast<std::uint8_t>(rng());
+      r.frame = test::random_frame(rng, /*with_esi=*/false);
     }
     records.push_back(r);
   }

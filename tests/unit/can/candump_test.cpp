@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "random_frame.hpp"
+
 namespace focrt::can {
 namespace {
 
@@ -58,15 +60,7 @@ TEST(Candump, RandomRecordsRoundTrip) {
       r.error.classes = rng() & error_class::kAll;
       for (auto& b : r.error.data) b = static_cast<std::uint8_t>(rng());
     } else {
-      Frame& f = r.frame;
-      f.extended = (rng() & 1) != 0;
-      f.id = rng() & (f.extended ? kMaxExtendedId : kMaxStandardId);
-      f.fd = (rng() & 1) != 0;
-      f.brs = f.fd && (rng() & 1) != 0;
-      f.esi = f.fd && (rng() & 1) != 0;
-      f.len =
-          f.fd ? dlc_to_length(static_cast<std::uint8_t>(rng() % 16)) : static_cast<std::uint8_t>(rng() % 9);
-      for (int k = 0; k < f.len; ++k) f.data[k] = static_cast<std::uint8_t>(rng());
+      r.frame = test::random_frame(rng, /*with_esi=*/true);
     }
     records.push_back(r);
   }
