@@ -32,8 +32,9 @@ struct ServoConfig {
   // servo.*
   T pwm_rate_Hz = T(40000);
   T current_bw_Hz = T(1000);
-  T pid_dq_kp_V_A = kNaN;    // NaN: 2π·bw·L
-  T pid_dq_ki_V_A_s = kNaN;  // NaN: 2π·bw·R
+  // NaN: g·2π·bw·L and g·2π·bw·R, g chosen so the sampled loop's −3 dB point is current_bw_Hz (derive())
+  T pid_dq_kp_V_A = kNaN;
+  T pid_dq_ki_V_A_s = kNaN;
   T pid_position_kp_Nm_rev = T(10);
   T pid_position_ki_Nm_rev_s = T(0);
   T pid_position_kd_Nm_s_rev = T(0.2);

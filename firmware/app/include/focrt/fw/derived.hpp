@@ -91,7 +91,8 @@ template <typename T>
     d.rev_s_to_rad_s_e = T(2) * foc::kPi<T> * T(d.pole_pairs);
     // Gains for the SAMPLED loop as the ISR runs it (zero-order hold, one period between sampling and the
     // voltage taking effect): the -3 dB bandwidth is then the configured one. The continuous-time formula
-    // kp = 2π·bw·L would measure ≈ 1.3·bw at 1 kHz / 40 kHz (docs/seed-discrepancies.md).
+    // kp = 2π·bw·L would measure ≈ 1.4·bw at the defaults, 1 kHz at 40 kHz
+    // (CurrentGainFigures tests; docs/seed-discrepancies.md).
     const auto g = foc::current_pi_gains_for_sampled_bandwidth(c.motor_inductance_H, c.motor_resistance_ohm,
                                                                c.current_bw_Hz, d.ts_s, kLoopDelayPeriods);
     if (!g) return std::nullopt;
