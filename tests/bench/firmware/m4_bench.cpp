@@ -10,6 +10,7 @@
 // counts its instructions, and each instruction address is charged to a part of the step by its inline
 // call chain (addr2line -i; the image carries DWARF, which does not change its code). The log's total per
 // step is printed beside the SysTick figure; they agree when nothing outside the ISR shares its code.
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -228,6 +229,8 @@ bool isr_breakdown(const std::string& elf, Breakdown& out) {
     out.total += n;
     out.parts.emplace_back(part, n);
   }
+  std::sort(out.parts.begin(), out.parts.end(),
+            [](const auto& a, const auto& b) { return a.second > b.second; });
   return true;
 }
 
