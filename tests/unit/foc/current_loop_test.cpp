@@ -7,9 +7,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class CurrentLoopTest : public ::testing::Test {};
-TYPED_TEST_SUITE(CurrentLoopTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(CurrentLoopTest);
 
 constexpr double kR = 0.1, kLd = 25e-6, kLq = 35e-6, kLambda = 0.004, kTs = 25e-6, kVbus = 24.0;
 

@@ -5,9 +5,7 @@
 namespace focrt::foc {
 namespace {
 
-template <typename T>
-class FastTrigTest : public ::testing::Test {};
-TYPED_TEST_SUITE(FastTrigTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(FastTrigTest);
 
 // The header's stated bound: 1e-6 for |theta| <= 1000 rad (float) and 1e5 rad (double).
 TYPED_TEST(FastTrigTest, SinCosWithinStatedBoundOverDenseSweep) {

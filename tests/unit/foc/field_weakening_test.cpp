@@ -8,9 +8,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class FieldWeakeningTest : public ::testing::Test {};
-TYPED_TEST_SUITE(FieldWeakeningTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(FieldWeakeningTest);
 
 constexpr double kR = 0.1, kL = 30e-6, kLambda = 0.004, kTs = 25e-6;
 

@@ -5,9 +5,7 @@
 namespace focrt::foc {
 namespace {
 
-template <typename T>
-class FocStepTest : public ::testing::Test {};
-TYPED_TEST_SUITE(FocStepTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(FocStepTest);
 
 constexpr double kTs = 25e-6, kVbus = 24.0;
 

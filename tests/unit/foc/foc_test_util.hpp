@@ -12,6 +12,12 @@ namespace focrt::foc::test {
 
 using Scalars = ::testing::Types<float, double>;
 
+// Declares `Name` as a typed test suite over Scalars: each TYPED_TEST(Name, ...) runs for float and double.
+#define FOCRT_FOC_SCALAR_TEST_SUITE(Name) \
+  template <typename T>                   \
+  class Name : public ::testing::Test {}; \
+  TYPED_TEST_SUITE(Name, ::focrt::foc::test::Scalars)
+
 // Absolute tolerance for O(1) quantities after a handful of operations.
 template <typename T>
 constexpr T tol() {

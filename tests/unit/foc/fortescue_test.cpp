@@ -7,9 +7,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class FortescueTest : public ::testing::Test {};
-TYPED_TEST_SUITE(FortescueTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(FortescueTest);
 
 // Rotation written independently of the library's a-operator.
 template <typename T>

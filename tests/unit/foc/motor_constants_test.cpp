@@ -9,9 +9,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class MotorConstantsTest : public ::testing::Test {};
-TYPED_TEST_SUITE(MotorConstantsTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(MotorConstantsTest);
 
 constexpr int kPolePairs = 11;
 constexpr double kLambda = 0.0035;  // Wb

@@ -8,9 +8,7 @@
 namespace focrt::foc {
 namespace {
 
-template <typename T>
-class PiDesignTest : public ::testing::Test {};
-TYPED_TEST_SUITE(PiDesignTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(PiDesignTest);
 
 constexpr double kR = 0.1, kL = 30e-6, kF = 2000.0;
 
@@ -51,25 +49,47 @@ TYPED_TEST(PiDesignTest, InvalidPlantGivesNoGains) {
   EXPECT_FALSE(speed_pi_gains_from_bandwidth(T(1e-5), T(0), T(20)).has_value());
 }
 
-// Drive the sampled loop (our Pi, an exactly discretised RL plant, a chosen delay) with a sinusoidal
-// reference at f and measure the steady amplitude ratio: independent of sampled_current_loop_gain().
+// The sampled current loop: our Pi (no anti-windup) driving an exactly discretised RL plant through a
+// chosen delay of whole periods (0..3). Written from the plant's ODE, independent of
+// sampled_current_loop_gain().
+template <typename T>
+class SampledLoop {
+ public:
+  SampledLoop(const PiGains<T>& g, double ts, int delay)
+      : pi_(config(g, ts)), a_(std::exp(-kR * ts / kL)), b_((1.0 - a_) / kR), delay_(delay) {}
+
+  // One period with reference `ref`; returns the plant current after it.
+  double step(double ref) {
+    const double u = static_cast<double>(pi_.isr_update(T(ref - i_)));
+    for (int k = 3; k > 0; --k) v_hist_[k] = v_hist_[k - 1];
+    v_hist_[0] = u;
+    i_ = a_ * i_ + b_ * v_hist_[delay_];
+    return i_;
+  }
+
+ private:
+  static PiConfig<T> config(const PiGains<T>& g, double ts) {
+    PiConfig<T> c;
+    c.kp = g.kp;
+    c.ki = g.ki;
+    c.ts_s = T(ts);
+    c.anti_windup = AntiWindup::kNone;
+    return c;
+  }
+  Pi<T> pi_;
+  double a_, b_;
+  int delay_;
+  double i_ = 0.0, v_hist_[4] = {0, 0, 0, 0};
+};
+
+// The steady amplitude ratio of the sampled loop for a sinusoidal reference at f.
 template <typename T>
 double simulated_gain_at(const PiGains<T>& g, double ts, int delay, double f) {
-  PiConfig<T> c;
-  c.kp = g.kp;
-  c.ki = g.ki;
-  c.ts_s = T(ts);
-  c.anti_windup = AntiWindup::kNone;
-  Pi<T> pi(c);
-  const double a = std::exp(-kR * ts / kL), b = (1.0 - a) / kR;
-  double i = 0.0, v_hist[4] = {0, 0, 0, 0}, peak = 0.0;
+  SampledLoop<T> loop(g, ts, delay);
+  double peak = 0.0;
   const int n_period = static_cast<int>(std::lround(1.0 / (f * ts)));
   for (int n = 0; n < 40 * n_period; ++n) {
-    const double ref = std::sin(2.0 * test::kPiD * f * n * ts);
-    const double u = static_cast<double>(pi.isr_update(T(ref - i)));
-    for (int k = 3; k > 0; --k) v_hist[k] = v_hist[k - 1];
-    v_hist[0] = u;
-    i = a * i + b * v_hist[delay];
+    const double i = loop.step(std::sin(2.0 * test::kPiD * f * n * ts));
     if (n >= 30 * n_period) peak = std::max(peak, std::abs(i));
   }
   return peak;
@@ -118,23 +138,12 @@ TYPED_TEST(PiDesignTest, ContinuousDesignOnSampledLoopOvershootsBandwidth) {
   EXPECT_NEAR(bw(1) / kF, 2.40, 0.05);
 }
 
+// The overshoot of the sampled loop's response to a unit step.
 template <typename T>
 double step_overshoot(const PiGains<T>& g, double ts, int delay) {
-  PiConfig<T> c;
-  c.kp = g.kp;
-  c.ki = g.ki;
-  c.ts_s = T(ts);
-  c.anti_windup = AntiWindup::kNone;
-  Pi<T> pi(c);
-  const double a = std::exp(-kR * ts / kL), b = (1.0 - a) / kR;
-  double i = 0.0, v_hist[4] = {0, 0, 0, 0}, peak = 0.0;
-  for (int n = 0; n < 4000; ++n) {
-    const double u = static_cast<double>(pi.isr_update(T(1.0 - i)));
-    for (int k = 3; k > 0; --k) v_hist[k] = v_hist[k - 1];
-    v_hist[0] = u;
-    i = a * i + b * v_hist[delay];
-    peak = std::max(peak, i);
-  }
+  SampledLoop<T> loop(g, ts, delay);
+  double peak = 0.0;
+  for (int n = 0; n < 4000; ++n) peak = std::max(peak, loop.step(1.0));
   return peak - 1.0;
 }
 

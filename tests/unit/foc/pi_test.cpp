@@ -9,9 +9,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class PiTest : public ::testing::Test {};
-TYPED_TEST_SUITE(PiTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(PiTest);
 
 template <typename T>
 PiConfig<T> config(AntiWindup mode, T lo, T hi) {

@@ -7,9 +7,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class PowerTest : public ::testing::Test {};
-TYPED_TEST_SUITE(PowerTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(PowerTest);
 
 TYPED_TEST(PowerTest, AlphaBetaPowerEqualsSumOfPhasePowers) {
   using T = TypeParam;

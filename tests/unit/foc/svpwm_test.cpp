@@ -10,9 +10,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class SvpwmTest : public ::testing::Test {};
-TYPED_TEST_SUITE(SvpwmTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(SvpwmTest);
 
 constexpr double kVbus = 24.0;
 

@@ -7,9 +7,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class ThermalTest : public ::testing::Test {};
-TYPED_TEST_SUITE(ThermalTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(ThermalTest);
 
 // Winding of the 4822 class: R_th 4 K/W, C 60 J/K (tau = 240 s), run at 1 ms for the test.
 constexpr double kRth = 4.0, kC = 60.0, kAmb = 25.0, kTs = 1e-3, kRphase = 0.2;

@@ -7,9 +7,7 @@ namespace {
 
 using test::tol;
 
-template <typename T>
-class TransformsTest : public ::testing::Test {};
-TYPED_TEST_SUITE(TransformsTest, test::Scalars);
+FOCRT_FOC_SCALAR_TEST_SUITE(TransformsTest);
 
 TYPED_TEST(TransformsTest, ClarkeThreePhaseThenInverseIsIdentity) {
   using T = TypeParam;
