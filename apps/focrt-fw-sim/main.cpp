@@ -25,6 +25,7 @@
 #include <iterator>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -33,6 +34,7 @@
 
 #include "focrt/can/sim_bus.hpp"
 #include "focrt/can/socket_can.hpp"
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/fw/can/host/line_session.hpp"
 #include "focrt/fw/can/host/simulated_controller.hpp"
 #include "focrt/motor/presets.hpp"
@@ -76,154 +78,101 @@ std::string preset_names(const char* separator) {
   return names;
 }
 
-void usage() {
-  std::cerr
-      << "usage: focrt-fw-sim [options] [FILE|-]\n"
-         "       focrt-fw-sim --pty [options]\n"
-         "       focrt-fw-sim --bus NAME | --can IFACE [--id N]... [options]\n"
-         "  --id N              controller CAN id, 1..126 (default 1); bus and SocketCAN modes take\n"
-         "                      several (one controller each, all on the one bus)\n"
-         "  --motor NAME        motor preset (default "
-      << focrt::motor::kMotorPresets<Real>[0].name << "):\n                      " << preset_names(" | ")
-      << "\n"
-         "  --vbus V            bus voltage (default 24)\n"
-         "  --pwm-rate HZ       simulated PWM/ISR rate, 15000..60000 (default 40000): lower costs less\n"
-         "                      CPU per simulated second (servo.pwm_rate_hz's range)\n"
-         "  --time-scale K      realtime pace: K simulated seconds per wall second, 0 < K <= 1 (default\n"
-         "                      1): slow motion for a machine that cannot simulate in real time\n"
-         "  --flash FILE        load the simulated flash from FILE at boot, save it back at exit\n"
-         "                      (with several ids: FILE.N for id N)\n"
-         "  --dt S              simulated seconds per frame line (default 0.001)\n"
-         "  --timing log        advance by the candump timestamps instead of --dt\n"
-         "  --pty               serve the fdcanusb line protocol on a new pseudo-terminal (its path is\n"
-         "                      printed) in real time, until SIGINT/SIGTERM or --duration\n"
-         "  --bus NAME          serve a SimBus instead of reading lines\n"
-         "  --can IFACE         serve a SocketCAN interface (CAN-FD, MTU 72) instead of reading lines\n"
-         "  --pace realtime     bus/SocketCAN mode: simulated time follows wall time (default)\n"
-         "  --pace lockstep:S   bus/SocketCAN mode: advance S simulated seconds per received frame\n"
-         "  --duration S        bus/SocketCAN mode: stop after S wall seconds (default: at SIGINT/SIGTERM)\n";
+// The option table: parses the command line and is the --help text.
+focrt::cli::OptionParser option_parser(Options& o, std::vector<std::string>& inputs) {
+  using focrt::cli::Range;
+  focrt::cli::OptionParser p(
+      "focrt-fw-sim",
+      "  Simulated motor controllers (SIL firmware, register server, console, flash) driven\n"
+      "  by CAN frames: lines from FILE or stdin, an fdcanusb pseudo-terminal, a SimBus or a\n"
+      "  SocketCAN interface.");
+  p.synopsis({"[options] [FILE|-]", "--pty [options]", "--bus NAME | --can IFACE [--id N]... [options]"})
+      .positionals(&inputs, "FILE|-", 0, 1)
+      .add_option("--id", "N", "an integer 1..126",
+                  "controller CAN id, 1..126 (default 1); bus and SocketCAN modes take\n"
+                  "several (one controller each, all on the one bus)",
+                  [&o](const std::string& v) -> std::optional<std::string> {
+                    const auto n = focrt::cli::to_unsigned(v);
+                    if (!n || *n < 1 || *n > 126) return std::string();
+                    const int id = static_cast<int>(*n);
+                    if (std::find(o.ids.begin(), o.ids.end(), id) != o.ids.end())
+                      return std::string("given twice (each controller needs its own id)");
+                    o.ids.push_back(id);
+                    return std::nullopt;
+                  })
+      .add_option("--motor", "NAME", "a motor preset (" + preset_names(", ") + ")",
+                  "motor preset (default " + std::string(focrt::motor::kMotorPresets<Real>[0].name) + "):\n" +
+                      preset_names(" | "),
+                  [&o](const std::string& v) -> std::optional<std::string> {
+                    if (focrt::motor::find_motor_preset<Real>(v.c_str()) == nullptr) return std::string();
+                    o.motor = v;
+                    return std::nullopt;
+                  })
+      .add_double("--vbus", "V", &o.vbus_V, "bus voltage (default 24)", Range::above(0.0))
+      .add_double("--pwm-rate", "HZ", &o.pwm_rate_Hz,
+                  "simulated PWM/ISR rate, 15000..60000 (default 40000): lower costs less\n"
+                  "CPU per simulated second (servo.pwm_rate_hz's range)",
+                  Range::between(15000.0, 60000.0))
+      .add_double("--time-scale", "K", &o.time_scale,
+                  "realtime pace: K simulated seconds per wall second, 0 < K <= 1 (default\n"
+                  "1): slow motion for a machine that cannot simulate in real time",
+                  Range::above_up_to(0.0, 1.0))
+      .add_string("--flash", "FILE", &o.flash_file,
+                  "load the simulated flash from FILE at boot, save it back at exit\n"
+                  "(with several ids: FILE.N for id N)")
+      .add_double("--dt", "S", &o.dt_s, "simulated seconds per frame line (default 0.001)",
+                  Range::at_least(0.0))
+      .add_option("--timing", "log|fixed", "one of log|fixed",
+                  "log: advance by the candump timestamps instead of --dt (default fixed)",
+                  [&o](const std::string& v) -> std::optional<std::string> {
+                    if (v != "log" && v != "fixed") return std::string();
+                    o.log_timing = v == "log";
+                    return std::nullopt;
+                  })
+      .add_flag("--pty", &o.pty,
+                "serve the fdcanusb line protocol on a new pseudo-terminal (its path is\n"
+                "printed) in real time, until SIGINT/SIGTERM or --duration")
+      .add_string("--bus", "NAME", &o.bus, "serve a SimBus instead of reading lines")
+      .add_string("--can", "IFACE", &o.can_iface,
+                  "serve a SocketCAN interface (CAN-FD, MTU 72) instead of reading lines")
+      .add_option("--pace", "realtime|lockstep:S", "realtime or lockstep:S with S > 0",
+                  "bus/SocketCAN mode: realtime (default): simulated time follows wall\n"
+                  "time; lockstep:S: advance S simulated seconds per received frame",
+                  [&o](const std::string& v) -> std::optional<std::string> {
+                    if (v == "realtime") {
+                      o.lockstep = false;
+                      return std::nullopt;
+                    }
+                    if (v.rfind("lockstep:", 0) != 0) return std::string();
+                    const auto n = focrt::cli::to_double(std::string_view(v).substr(9));
+                    if (!n || !(*n > 0)) return std::string();
+                    o.lockstep = true;
+                    o.lockstep_s = *n;
+                    return std::nullopt;
+                  })
+      .add_double("--duration", "S", &o.duration_s,
+                  "stop after S wall seconds (default: at SIGINT/SIGTERM or EOF)", Range::above(0.0));
+  return p;
 }
 
-std::optional<double> number(const char* s) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0') return std::nullopt;
-  return v;
-}
-
-std::optional<Options> parse_args(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (a == "--id") {
-      const char* v = value();
-      const auto n = v ? number(v) : std::nullopt;
-      if (!n || *n < 1 || *n > 126 || *n != static_cast<int>(*n)) {
-        std::cerr << "focrt-fw-sim: --id: expected an integer 1..126, got '" << (v ? v : "") << "'\n";
-        return std::nullopt;
-      }
-      const int id = static_cast<int>(*n);
-      if (std::find(o.ids.begin(), o.ids.end(), id) != o.ids.end()) {
-        std::cerr << "focrt-fw-sim: --id " << id << " given twice (each controller needs its own id)\n";
-        return std::nullopt;
-      }
-      o.ids.push_back(id);
-    } else if (a == "--dt") {
-      const char* v = value();
-      const auto n = v ? number(v) : std::nullopt;
-      if (!n || !(*n >= 0)) return std::nullopt;
-      o.dt_s = *n;
-    } else if (a == "--timing") {
-      const char* v = value();
-      if (!v) return std::nullopt;
-      const std::string t = v;
-      if (t == "log") {
-        o.log_timing = true;
-      } else if (t != "fixed") {
-        return std::nullopt;
-      }
-    } else if (a == "--motor") {
-      const char* v = value();
-      if (!v) return std::nullopt;
-      o.motor = v;
-    } else if (a == "--vbus") {
-      const char* v = value();
-      const auto n = v ? number(v) : std::nullopt;
-      if (!n || !(*n > 0)) return std::nullopt;
-      o.vbus_V = *n;
-    } else if (a == "--pwm-rate") {
-      const char* v = value();
-      const auto n = v ? number(v) : std::nullopt;
-      if (!n || !(*n >= 15000.0 && *n <= 60000.0)) {
-        std::cerr << "focrt-fw-sim: --pwm-rate: expected 15000..60000 Hz, got '" << (v ? v : "") << "'\n";
-        return std::nullopt;
-      }
-      o.pwm_rate_Hz = *n;
-    } else if (a == "--time-scale") {
-      const char* v = value();
-      const auto n = v ? number(v) : std::nullopt;
-      if (!n || !(*n > 0.0 && *n <= 1.0)) {
-        std::cerr << "focrt-fw-sim: --time-scale: expected 0 < K <= 1, got '" << (v ? v : "") << "'\n";
-        return std::nullopt;
-      }
-      o.time_scale = *n;
-    } else if (a == "--flash") {
-      const char* v = value();
-      if (!v) return std::nullopt;
-      o.flash_file = v;
-    } else if (a == "--pty") {
-      o.pty = true;
-    } else if (a == "--bus") {
-      const char* v = value();
-      if (!v) return std::nullopt;
-      o.bus = v;
-    } else if (a == "--can") {
-      const char* v = value();
-      if (!v) return std::nullopt;
-      o.can_iface = v;
-    } else if (a == "--pace") {
-      const char* v = value();
-      if (!v) return std::nullopt;
-      const std::string p = v;
-      if (p == "realtime") {
-        o.lockstep = false;
-      } else if (p.rfind("lockstep:", 0) == 0) {
-        const auto n = number(p.c_str() + 9);
-        if (!n || !(*n > 0)) return std::nullopt;
-        o.lockstep = true;
-        o.lockstep_s = *n;
-      } else {
-        return std::nullopt;
-      }
-    } else if (a == "--duration") {
-      const char* v = value();
-      const auto n = v ? number(v) : std::nullopt;
-      if (!n || !(*n > 0)) return std::nullopt;
-      o.duration_s = *n;
-    } else if (a == "-h" || a == "--help") {
-      return std::nullopt;
-    } else if (!a.empty() && a[0] == '-' && a != "-") {
-      std::cerr << "focrt-fw-sim: unknown option " << a << "\n";
-      return std::nullopt;
-    } else {
-      o.input = a;
-    }
-  }
-  if (!o.bus.empty() && !o.can_iface.empty()) {
-    std::cerr << "focrt-fw-sim: --bus and --can exclude each other\n";
-    return std::nullopt;
-  }
-  if (o.pty && (!o.bus.empty() || !o.can_iface.empty() || o.input != "-")) {
-    std::cerr << "focrt-fw-sim: --pty serves lines on the pseudo-terminal (no --bus, --can or FILE)\n";
-    return std::nullopt;
-  }
+// Parses argv; the exit status to return with when the program should not go on (0 after --help, 2 after a
+// mistake, with the message and the usage on stderr).
+std::optional<int> parse_args(int argc, char** argv, Options& o) {
+  std::vector<std::string> inputs;
+  focrt::cli::OptionParser p = option_parser(o, inputs);
+  if (const auto exit_status = p.parse(argc, argv)) return exit_status;
+  if (!inputs.empty()) o.input = inputs.front();
+  auto refuse = [&p](const char* why) {
+    std::fprintf(stderr, "focrt-fw-sim: %s\n%s", why, p.usage().c_str());
+    return 2;
+  };
+  if (!o.bus.empty() && !o.can_iface.empty()) return refuse("--bus and --can exclude each other");
+  if (o.pty && (!o.bus.empty() || !o.can_iface.empty() || o.input != "-"))
+    return refuse("--pty serves lines on the pseudo-terminal (no --bus, --can or FILE)");
   if (o.ids.empty()) o.ids.push_back(1);
-  if (o.ids.size() > 1 && o.bus.empty() && o.can_iface.empty()) {
-    std::cerr << "focrt-fw-sim: several --id need --bus or --can (line mode drives one controller)\n";
-    return std::nullopt;
-  }
-  return o;
+  if (o.ids.size() > 1 && o.bus.empty() && o.can_iface.empty())
+    return refuse("several --id need --bus or --can (line mode drives one controller)");
+  return std::nullopt;
 }
 
 std::vector<std::uint8_t> read_flash_file(const std::string& path) {
@@ -380,17 +329,9 @@ int run_socketcan(std::span<const std::unique_ptr<Controller>> controllers, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto opts = parse_args(argc, argv);
-  if (!opts) {
-    usage();
-    return 2;
-  }
-  const Options& o = *opts;
+  Options o;
+  if (const auto exit_status = parse_args(argc, argv, o)) return *exit_status;
   const focrt::motor::MotorPreset<Real>* preset = focrt::motor::find_motor_preset<Real>(o.motor.c_str());
-  if (preset == nullptr) {
-    std::cerr << "focrt-fw-sim: unknown motor '" << o.motor << "' (known: " << preset_names(", ") << ")\n";
-    return 2;
-  }
   const focrt::motor::MotorParams<Real> motor = preset->make();
   // One controller per id, each with its own flash (FILE, or FILE.N for id N when there are several).
   std::vector<std::unique_ptr<Controller>> controllers;

@@ -27,6 +27,7 @@
 #include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
+#include "focrt/rt/systemd_notify.hpp"
 #include "focrt/sim/sim_rig.hpp"
 #include "focrt/sim/sim_runner.hpp"
 #include "focrt/sim/sim_truth.hpp"
@@ -159,6 +160,10 @@ int main(int argc, char** argv) {
   auto& r = **runner;
   auto& sim = **rig;
   r.start();  // receiver threads inherit the CPU and scheduling just set
+  // Ready: the buses exist and the controllers serve them (focrt launch and the systemd units start the
+  // transport after this READY=1).
+  focrt::rt::SystemdNotifier notifier;
+  notifier.ready();
   std::printf(
       "%s: running robot %s, %zu simulated controllers on %zu buses, PWM %.0f Hz, %d plant substep%s, "
       "load %s, %s\n",
@@ -190,6 +195,7 @@ int main(int argc, char** argv) {
 #endif
   r.run(stop, [&](const focrt::sim::ChunkInfo& info) {
     (*watchdog)->beat();
+    notifier.kick_if_due(info.end_ns);
     if (truth_pub) {
       truth_pub->publish_with([&](focrt::sim::SimTruth& t) {
         t.motor_count = static_cast<std::uint32_t>(sim.motor_count());
@@ -237,6 +243,7 @@ int main(int argc, char** argv) {
 
   // ---- deactivate
   (*watchdog)->stop();
+  notifier.stopping();
   long long allocations = -1;
 #if FOCRT_APP_ALLOC_GUARD
   allocations = static_cast<long long>(guard.allocations());

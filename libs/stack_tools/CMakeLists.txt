@@ -2,15 +2,18 @@
 #   launch.hpp       focrt launch as an object: start order with readiness, watching, stop, exit code, summary
 #   launcher.hpp     which processes a deployment needs, where their binaries are, a process group
 #   stack_probe.hpp  watches a running stack from its observer rings (status line, summary, focrt status)
+#   status.hpp       focrt status: the live state of a running stack, printed from the probe
 #   loop_report.hpp  what every RT process reports about its loop (LoopStats, the exit line)
 # The probe's foot-tracking figures and launch's tracking verdict use libs/robot's leg model (privately:
 # nothing of Eigen or libs/robot reaches this library's users' compile lines). Not RT, except
 # loop_report.hpp's fill_loop_stats.
 add_library(focrt_stack_tools STATIC
+  src/launch.cpp
   src/launcher.cpp
+  src/status.cpp
   src/stack_probe.cpp)
 add_library(focrt::stack_tools ALIAS focrt_stack_tools)
 target_include_directories(focrt_stack_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(focrt_stack_tools PUBLIC cxx_std_20)
-target_link_libraries(focrt_stack_tools PUBLIC focrt::config focrt::interfaces focrt::rt focrt::ipc
+target_link_libraries(focrt_stack_tools PUBLIC focrt::cli focrt::config focrt::interfaces focrt::rt focrt::ipc
                       PRIVATE focrt::robot)

@@ -34,5 +34,5 @@ add_library(focrt_telemetry STATIC
 )
 add_library(focrt::telemetry ALIAS focrt_telemetry)
 target_include_directories(focrt_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(focrt_telemetry PUBLIC focrt_dds_types focrt::interfaces focrt::config)
+target_link_libraries(focrt_telemetry PUBLIC focrt_dds_types focrt::interfaces focrt::config focrt::cli)
 target_compile_features(focrt_telemetry PUBLIC cxx_std_20)

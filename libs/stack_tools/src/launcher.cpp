@@ -5,11 +5,14 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -23,6 +26,26 @@ namespace {
 bool executable_file(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(path.c_str(), X_OK) == 0;
+}
+
+// An abstract-namespace unix datagram socket bound to `name` (without the leading '@'); -1 on failure.
+int bind_notify_socket(const std::string& name, std::string* error) {
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0) {
+    *error = std::string("socket: ") + std::strerror(errno);
+    return -1;
+  }
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  addr.sun_path[0] = '\0';
+  std::memcpy(addr.sun_path + 1, name.data(), name.size());
+  const auto len = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size());
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0) {
+    *error = "bind @" + name + ": " + std::strerror(errno);
+    ::close(fd);
+    return -1;
+  }
+  return fd;
 }
 
 }  // namespace
@@ -79,6 +102,7 @@ rt::Result<std::vector<ChildSpec>> plan_stack(const config::Deployment& d, const
     if (name == "focrt-motor-sim")
       c.args.insert(c.args.end(), o.extra_args_motor_sim.begin(), o.extra_args_motor_sim.end());
     if (!o.log_dir.empty()) c.log_path = o.log_dir + "/" + name + ".log";
+    c.notify_ready = true;  // every focrt process sends READY=1 once active (rt::SystemdNotifier)
     plan.push_back(std::move(c));
   }
   if (!missing.empty()) {
@@ -106,6 +130,7 @@ std::string ProcessGroup::Exit::describe() const {
 
 ProcessGroup::~ProcessGroup() {
   if (any_running()) stop_all();
+  for (Child& c : children_) close_notify(c);
 }
 
 rt::Status ProcessGroup::start(const ChildSpec& spec) {
@@ -120,9 +145,29 @@ rt::Status ProcessGroup::start(const ChildSpec& spec) {
     log_fd = ::open(spec.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (log_fd < 0) return rt::Status::failure("cannot open " + spec.log_path + ": " + std::strerror(errno));
   }
+  // The readiness socket (sd_notify's NOTIFY_SOCKET, abstract: '@' + name), bound before the child exists.
+  std::vector<std::pair<std::string, std::string>> env = spec.env;
+  int notify_fd = -1;
+  if (spec.notify_ready) {
+    const std::string name =
+        "focrt-launch-" + std::to_string(::getpid()) + "-" + std::to_string(next_socket_++) + "-" + spec.name;
+    std::string error;
+    notify_fd = bind_notify_socket(name, &error);
+    if (notify_fd < 0) {
+      if (log_fd >= 0) ::close(log_fd);
+      return rt::Status::failure("cannot create the readiness socket of " + spec.name + ": " + error);
+    }
+    env.emplace_back("NOTIFY_SOCKET", "@" + name);
+  }
   std::vector<std::string> env_s;
-  for (char** e = environ; *e != nullptr; ++e) env_s.emplace_back(*e);
-  for (const auto& [k, v] : spec.env) env_s.push_back(k + "=" + v);
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry = *e;
+    const std::string key = entry.substr(0, entry.find('='));
+    bool replaced = false;
+    for (const auto& kv : env) replaced = replaced || kv.first == key;
+    if (!replaced) env_s.push_back(entry);
+  }
+  for (const auto& [k, v] : env) env_s.push_back(k + "=" + v);
   std::vector<char*> envp;
   for (auto& e : env_s) envp.push_back(e.data());
   envp.push_back(nullptr);
@@ -131,6 +176,7 @@ rt::Status ProcessGroup::start(const ChildSpec& spec) {
   const pid_t pid = ::fork();
   if (pid < 0) {
     if (log_fd >= 0) ::close(log_fd);
+    if (notify_fd >= 0) ::close(notify_fd);
     return rt::Status::failure(std::string("fork: ") + std::strerror(errno));
   }
   if (pid == 0) {
@@ -150,8 +196,34 @@ rt::Status ProcessGroup::start(const ChildSpec& spec) {
     ::_exit(127);
   }
   if (log_fd >= 0) ::close(log_fd);
-  children_.push_back(Child{spec, pid, true, 0});
+  children_.push_back(Child{spec, pid, true, 0, false, notify_fd});
   return rt::Status::success();
+}
+
+void ProcessGroup::close_notify(Child& c) {
+  if (c.notify_fd >= 0) ::close(c.notify_fd);
+  c.notify_fd = -1;
+}
+
+std::vector<std::string> ProcessGroup::poll_ready() {
+  std::vector<std::string> ready;
+  for (Child& c : children_) {
+    if (c.notify_fd < 0) continue;
+    // Each datagram is one sd_notify() message: newline-separated VAR=VALUE assignments.
+    char buf[4096];
+    ssize_t n = 0;
+    while ((n = ::recv(c.notify_fd, buf, sizeof(buf), MSG_DONTWAIT)) > 0) {
+      std::stringstream ss(std::string(buf, static_cast<std::size_t>(n)));
+      std::string line;
+      while (std::getline(ss, line)) {
+        if (line == "READY=1" && !c.ready) {
+          c.ready = true;
+          ready.push_back(c.spec.name);
+        }
+      }
+    }
+  }
+  return ready;
 }
 
 std::vector<ProcessGroup::Exit> ProcessGroup::reap() {

@@ -99,7 +99,7 @@ void StackProbe::poll() {
       }
       if (ok) {
         const robot::FootReference ref = robot::foot_reference(p.d.controller.cartesian.trajectory,
-                                                 static_cast<double>(ms.sample_time_ns) * 1e-9);
+                                                               static_cast<double>(ms.sample_time_ns) * 1e-9);
         const double e = (robot::leg_foot_position(p.leg, q) - ref.position_m).norm();
         ++p.sum.tracking_samples;
         p.sq_sum += e * e;

@@ -1,96 +1,122 @@
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <cstdio>
+#include <memory>
+#include <optional>
 
+#include "focrt/cli/option_parser.hpp"
+#include "focrt/config/deployment.hpp"
+#include "focrt/telemetry/deployment.hpp"
 #include "focrt/telemetry/tools.hpp"
 
 namespace focrt::telemetry {
 
 namespace {
 
-bool parse_seconds(const std::string& v, double* out) {
-  if (v.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double d = std::strtod(v.c_str(), &end);
-  if (*end != '\0' || errno != 0 || !std::isfinite(d) || d < 0.0) return false;
-  *out = d;
-  return true;
-}
-
-bool parse_count(const std::string& v, std::uint64_t* out) {
-  if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos) return false;
-  errno = 0;
-  const unsigned long long n = std::strtoull(v.c_str(), nullptr, 10);
-  if (errno != 0) return false;
-  *out = n;
-  return true;
-}
-
-const char* positional_name(Tool tool) {
-  return tool == Tool::kEcho ? "TOPIC" : "FILE";
+// The tool's option table (libs/cli): the same one parses its command line and prints its --help.
+cli::OptionParser tool_parser(Tool tool, const std::string& prefix, ToolArgs& out,
+                              std::vector<std::string>* positionals) {
+  cli::OptionParser p(prefix);
+  const char* what = tool == Tool::kEcho ? "TOPIC" : "FILE";
+  p.positionals(positionals, what, 1, 1);
+  switch (tool) {
+    case Tool::kEcho:
+      p.synopsis({"TOPIC [--count N] [--duration S] [DDS options]"})
+          .add_unsigned("--count", "N", &out.count, "stop after N samples (default 0: no limit)")
+          .add_duration(&out.duration_s, "stop after S seconds (default 0: until SIGINT)");
+      break;
+    case Tool::kRecord:
+      p.synopsis({"FILE [--duration S] [DDS options]"})
+          .add_duration(&out.duration_s, "stop after S seconds (default 0: until SIGINT)");
+      break;
+    case Tool::kPlot:
+      p.synopsis({"FILE [--out PREFIX] [--format png|svg]"})
+          .add_string(
+              "--out", "PREFIX", &out.output_prefix,
+              "images are PREFIX_joints.<fmt>, _currents, _latency (default: FILE minus its extension)")
+          .add_choice("--format", {"png", "svg"}, &out.format, "image format (default png)");
+      return p;
+  }
+  add_dds_options(p, out.dds, out.robot);
+  return p;
 }
 
 }  // namespace
 
-std::string tool_usage(Tool tool, const std::string& prefix) {
+const char* tool_name(Tool tool) {
   switch (tool) {
     case Tool::kEcho:
-      return "usage: " + prefix +
-             " TOPIC [--count N] [--duration S] [DDS options]\n"
-             "  DDS options: --deployment FILE | --robot NAME --domain N --interface IF --peer ADDR\n"
-             "               --multicast --cyclone-config XML_OR_URI\n";
+      return "echo";
     case Tool::kRecord:
-      return "usage: " + prefix +
-             " FILE [--duration S] [DDS options]\n"
-             "  DDS options: --deployment FILE | --robot NAME --domain N --interface IF --peer ADDR\n"
-             "               --multicast --cyclone-config XML_OR_URI\n";
+      return "record";
     case Tool::kPlot:
-      return "usage: " + prefix + " FILE [--out PREFIX] [--format png|svg]\n";
+      return "plot";
   }
-  return {};
+  return "?";
+}
+
+void add_dds_options(cli::OptionParser& p, DdsConfig& dds, std::string& robot) {
+  // The first --interface / --peer replaces the default list; later ones add to it.
+  auto interfaces_given = std::make_shared<bool>(false);
+  auto peers_given = std::make_shared<bool>(false);
+  p.add_option("--deployment", "FILE", "a deployment",
+               "robot name, DDS domain and Cyclone settings from FILE",
+               [&dds, &robot](const std::string& v) -> std::optional<std::string> {
+                 auto d = config::load_deployment(v);
+                 if (!d) return d.error();
+                 std::string warning;
+                 dds = dds_config_from(*d, &warning);
+                 if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+                 robot = d->robot;
+                 return std::nullopt;
+               })
+      .add_string("--robot", "NAME", &robot, "the robot's name in the topic names (default robot)")
+      .add_option("--domain", "N", "a whole number 0 .. 232", "DDS domain id",
+                  [&dds](const std::string& v) -> std::optional<std::string> {
+                    const auto n = cli::to_unsigned(v);
+                    if (!n || *n > 232) return std::string();  // domain ids 0..232 fit the RTPS port formula
+                    dds.domain_id = static_cast<std::uint32_t>(*n);
+                    return std::nullopt;
+                  })
+      .add_option("--interface", "IF", "a network interface",
+                  "network interface (repeatable; default loopback)",
+                  [&dds, interfaces_given](const std::string& v) -> std::optional<std::string> {
+                    if (v.empty()) return std::string();
+                    if (!*interfaces_given) dds.interfaces.clear();
+                    *interfaces_given = true;
+                    dds.interfaces.push_back(v);
+                    return std::nullopt;
+                  })
+      .add_option("--peer", "ADDR", "a peer address", "unicast peer (repeatable)",
+                  [&dds, peers_given](const std::string& v) -> std::optional<std::string> {
+                    if (v.empty()) return std::string();
+                    if (!*peers_given) dds.peers.clear();
+                    *peers_given = true;
+                    dds.peers.push_back(v);
+                    return std::nullopt;
+                  })
+      .add_flag("--multicast", &dds.allow_multicast, "allow multicast discovery")
+      .add_string("--cyclone-config", "XML_OR_URI", &dds.cyclone_config_override,
+                  "Cyclone DDS configuration, replacing the generated one");
+}
+
+std::string tool_usage(Tool tool, const std::string& prefix) {
+  ToolArgs scratch;
+  std::vector<std::string> positionals;
+  return tool_parser(tool, prefix, scratch, &positionals).usage();
 }
 
 bool parse_tool_args(Tool tool, std::vector<std::string> args, ToolArgs& out, std::string* error) {
-  auto fail = [&](const std::string& why) {
-    if (error) *error = why;
-    return false;
-  };
-  for (const auto& a : args) {
-    if (a == "--help" || a == "-h") {
-      out.help = true;
-      return true;
-    }
-  }
-  if (tool != Tool::kPlot && !parse_dds_args(args, out.dds, out.robot, error)) return false;
   std::vector<std::string> positionals;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (tool != Tool::kPlot && a == "--duration") {
-      if (!has_value || !parse_seconds(args[++i], &out.duration_s))
-        return fail("--duration needs a number of seconds >= 0, e.g. --duration 10");
-    } else if (tool == Tool::kEcho && a == "--count") {
-      if (!has_value || !parse_count(args[++i], &out.count))
-        return fail("--count needs a whole number of samples, e.g. --count 100");
-    } else if (tool == Tool::kPlot && a == "--out") {
-      if (!has_value) return fail("--out needs a file name prefix");
-      out.output_prefix = args[++i];
-    } else if (tool == Tool::kPlot && a == "--format") {
-      if (!has_value || (args[i + 1] != "png" && args[i + 1] != "svg"))
-        return fail("--format must be png or svg");
-      out.format = args[++i];
-    } else if (a.size() > 1 && a[0] == '-') {
-      return fail("unknown option '" + a + "'");
-    } else {
-      positionals.push_back(a);
-    }
+  cli::OptionParser p = tool_parser(tool, tool_name(tool), out, &positionals);
+  const cli::OptionParser::Result r = p.parse(args);
+  if (r.outcome == cli::OptionParser::Outcome::kHelp) {
+    out.help = true;
+    return true;
   }
-  if (positionals.size() != 1) {
-    return fail(std::string("expected one ") + positional_name(tool) + ", got " +
-                std::to_string(positionals.size()));
+  if (r.outcome == cli::OptionParser::Outcome::kError) {
+    if (error) *error = r.error;
+    return false;
   }
-  out.positional = positionals[0];
+  out.positional = positionals.front();
   return true;
 }
 

@@ -121,3 +121,27 @@ TEST(Launcher, CpuTimeOfABusyChildGrows) {
   EXPECT_GE(a, 0.0);
   EXPECT_GT(b, a);
 }
+
+TEST(Launcher, ReadinessIsTheChildsOwnReadyOnItsNotifySocketNotAnInheritedOne) {
+  setenv("NOTIFY_SOCKET", "@focrt-launcher-test-bogus", 1);  // as if the launcher ran under systemd
+  const std::string journal = "/tmp/focrt-launcher-ready-" + std::to_string(::getpid());
+  fr::ProcessGroup g;
+  ASSERT_TRUE(
+      g.start(fr::ChildSpec{"slow", FAKE_CHILD, {"slow", journal, "--ready-after", "200"}, "", {}, true})
+          .ok());
+  ASSERT_TRUE(g.start(fr::ChildSpec{"plain", "/bin/sh", {"-c", "sleep 0.5"}, "", {}}).ok());
+  unsetenv("NOTIFY_SOCKET");
+  EXPECT_TRUE(g.poll_ready().empty());  // not yet
+  std::vector<std::string> ready;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (ready.empty() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5)) {
+    ready = g.poll_ready();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(150));
+  EXPECT_EQ(ready, std::vector<std::string>{"slow"});
+  EXPECT_TRUE(g.poll_ready().empty());  // reported once
+  EXPECT_FALSE(g.children()[1].ready);  // without notify_ready a child never is
+  g.stop_all(std::chrono::milliseconds(1000));
+  std::remove(journal.c_str());
+}

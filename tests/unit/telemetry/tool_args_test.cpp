@@ -1,5 +1,6 @@
-// The command lines of `focrt echo|record|plot` (telemetry::parse_tool_args): every value checked, unknown
-// options refused, exactly one positional that does not look like an option, --help recognised.
+// The command lines of `focrt echo|record|plot` (telemetry::parse_tool_args, on libs/cli's parser): every
+// value checked, unknown options refused, exactly one positional that does not look like an option, --help
+// recognised, the usage generated from the same table.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -58,6 +59,25 @@ TEST(ToolArgs, PlotTakesItsFileOutAndFormat) {
   EXPECT_EQ(a.format, "svg");
 }
 
+TEST(ToolArgs, UsageListsTheToolsOwnOptionsAndTheDdsOnes) {
+  const std::string echo = ft::tool_usage(ft::Tool::kEcho, "focrt echo");
+  EXPECT_EQ(echo.rfind("usage: focrt echo TOPIC [--count N] [--duration S] [DDS options]\n", 0), 0u) << echo;
+  for (const char* o : {"--count N", "--duration S", "--deployment FILE", "--robot NAME", "--domain N",
+                        "--interface IF", "--peer ADDR", "--multicast", "--cyclone-config XML_OR_URI"}) {
+    EXPECT_NE(echo.find(o), std::string::npos) << o << "\n" << echo;
+  }
+  const std::string plot = ft::tool_usage(ft::Tool::kPlot, "focrt-plot");
+  EXPECT_NE(plot.find("--format png|svg"), std::string::npos) << plot;
+  EXPECT_EQ(plot.find("--domain"), std::string::npos) << plot;
+}
+
+TEST(ToolArgs, TheFirstInterfaceReplacesTheDefaultLaterOnesAdd) {
+  ft::ToolArgs a;
+  std::string e;
+  ASSERT_TRUE(parse(ft::Tool::kRecord, {"r.rec", "--interface", "eth0", "--interface", "eth1"}, a, e)) << e;
+  EXPECT_EQ(a.dds.interfaces, (std::vector<std::string>{"eth0", "eth1"}));
+}
+
 struct BadCase {
   ft::Tool tool;
   std::vector<std::string> args;
@@ -85,8 +105,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{ft::Tool::kEcho, {"motor_states", "--count", "ten"}, "--count needs a whole number"},
         BadCase{ft::Tool::kEcho, {}, "expected one TOPIC, got 0"},
         BadCase{ft::Tool::kRecord, {"a.rec", "b.rec"}, "expected one FILE, got 2"},
-        BadCase{ft::Tool::kPlot, {"run.rec", "--format", "jpeg"}, "--format must be png or svg"},
+        BadCase{
+            ft::Tool::kPlot, {"run.rec", "--format", "jpeg"}, "--format needs one of png|svg, got 'jpeg'"},
         BadCase{ft::Tool::kPlot, {"run.rec", "--domain", "3"}, "unknown option '--domain'"},
-        BadCase{ft::Tool::kRecord, {"run.rec", "--domain", "999"}, "--domain must be an integer"}));
+        BadCase{ft::Tool::kRecord,
+                {"run.rec", "--domain", "999"},
+                "--domain needs a whole number 0 .. 232, got '999'"}));
 
 }  // namespace

@@ -2,7 +2,11 @@
 // binaries are (find_executable), and a ProcessGroup that starts them in order, reports one that dies, and
 // stops them in reverse order (SIGTERM, then SIGKILL after a timeout). Children run in their own process
 // group (a terminal's Ctrl-C reaches only the launcher, which then stops them in order) and get SIGTERM if
-// the launcher itself dies (PR_SET_PDEATHSIG), so a killed launcher never leaves a stack behind. Not RT.
+// the launcher itself dies (PR_SET_PDEATHSIG), so a killed launcher never leaves a stack behind. A child
+// started with notify_ready gets its own sd_notify(3) socket (NOTIFY_SOCKET, an abstract unix datagram
+// socket), the one a Type=notify systemd unit gets: the READY=1 it sends there (rt::SystemdNotifier, once
+// the process is active) is what poll_ready() reports, so a launcher waits on each process's own readiness
+// instead of sleeping. Not RT.
 #pragma once
 
 #include <sys/types.h>
@@ -22,8 +26,9 @@ struct ChildSpec {
   std::string name;        // focrt-can-transport, ...
   std::string executable;  // absolute path
   std::vector<std::string> args;
-  std::string log_path;  // stdout + stderr; empty = inherit the launcher's
-  std::vector<std::pair<std::string, std::string>> env;
+  std::string log_path;                                  // stdout + stderr; empty = inherit the launcher's
+  std::vector<std::pair<std::string, std::string>> env;  // replace inherited variables of the same name
+  bool notify_ready = false;  // give it a NOTIFY_SOCKET and report its READY=1 (poll_ready)
 };
 
 // The focrt process names a deployment needs, in start order: motor-sim (when a bus is simulated), transport,
@@ -57,6 +62,8 @@ class ProcessGroup {
     pid_t pid = -1;
     bool running = false;
     int wait_status = 0;
+    bool ready = false;  // sent READY=1 (a child without notify_ready never is)
+    int notify_fd = -1;  // its NOTIFY_SOCKET, while it runs
   };
 
   ProcessGroup() = default;
@@ -67,6 +74,8 @@ class ProcessGroup {
   rt::Status start(const ChildSpec& spec);
   // Non-blocking: children that ended since the last call.
   std::vector<Exit> reap();
+  // Non-blocking: names of the children that sent READY=1 since the last call (each once).
+  std::vector<std::string> poll_ready();
   // Reverse start order: SIGTERM, wait up to `timeout` each, then SIGKILL. Returns the exits it saw.
   std::vector<Exit> stop_all(std::chrono::milliseconds timeout = std::chrono::milliseconds(3000));
   // SIGTERM/SIGKILL one child by name (fault tests use kill(2) directly; this is for the launcher).
@@ -75,7 +84,9 @@ class ProcessGroup {
   bool any_running() const;
 
  private:
+  void close_notify(Child& c);
   std::vector<Child> children_;
+  unsigned next_socket_ = 0;
 };
 
 // CPU time (user + system) a process has used, from /proc/<pid>/stat, in seconds; negative if unreadable.

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/telemetry/dds_config.hpp"
 
 namespace focrt::telemetry {
@@ -50,13 +51,14 @@ struct PlotOptions {
 // Writes the list of image files it produced into `written` if given.
 [[nodiscard]] int run_plot(const PlotOptions& options, std::vector<std::string>* written = nullptr);
 
-// Parses the DDS/robot options shared by the tools: --deployment FILE (robot, domain and Cyclone file from
-// the deployment), --robot NAME, --domain N, --interface IF (repeatable; replaces the loopback default),
-// --peer ADDR (repeatable), --multicast, --cyclone-config XML_OR_URI. Later options override earlier ones.
-// Removes what it consumed from args; returns false with `error` set on a malformed option.
-bool parse_dds_args(std::vector<std::string>& args, DdsConfig& dds, std::string& robot, std::string* error);
+// The DDS/robot options shared by the tools, added to a parser (libs/cli): --deployment FILE (robot,
+// domain and Cyclone settings from the deployment), --robot NAME, --domain N, --interface IF (repeatable;
+// replaces the loopback default), --peer ADDR (repeatable), --multicast, --cyclone-config XML_OR_URI.
+// Applied in order: a later option overrides what an earlier one set.
+void add_dds_options(cli::OptionParser& parser, DdsConfig& dds, std::string& robot);
 
 enum class Tool { kEcho, kRecord, kPlot };
+const char* tool_name(Tool tool);  // "echo", "record", "plot"
 
 // The command line of `focrt echo|record|plot` and of the standalone focrt-echo / -record / -plot.
 struct ToolArgs {
@@ -70,12 +72,13 @@ struct ToolArgs {
   std::string format = "png";  // plot
 };
 
-// Parses a tool's arguments. Every value is checked (`--duration 1s` is an error, not 0 = "forever"), an
-// option the tool does not take is an error, and exactly one positional is required, which must not look
-// like an option (a misspelt `--hepl` must not become the file a recording is written to). Returns false
-// with `error` set.
+// Parses a tool's arguments with its option table (libs/cli). Every value is checked (`--duration 1s` is an
+// error, not 0 = "forever"), an option the tool does not take is an error, and exactly one positional is
+// required, which must not look like an option (a misspelt `--hepl` must not become the file a recording is
+// written to). Returns false with `error` set (naming the option and the value).
 bool parse_tool_args(Tool tool, std::vector<std::string> args, ToolArgs& out, std::string* error);
-// "usage: <prefix> FILE [--duration S] [DDS options]\n..." for the tool; prefix e.g. "focrt record".
+// "usage: <prefix> FILE [--duration S] [DDS options]\n" and the option table, generated from the same
+// table that parses; prefix e.g. "focrt record".
 std::string tool_usage(Tool tool, const std::string& prefix);
 // Runs the tool with parsed arguments (run_echo / run_record / run_plot); returns its exit status.
 [[nodiscard]] int run_tool(Tool tool, const ToolArgs& args, std::function<bool()> should_stop);
