@@ -11,8 +11,7 @@
 
 namespace fr = focrt::robot;
 namespace fi = focrt::interfaces;
-using robot_test::load;
-using robot_test::states;
+using namespace robot_test;  // load, states
 
 TEST(RobotImpedance, JointLawIsSpringDamperAroundTheSineReference) {
   auto d = load("sim_single_motor.yaml");

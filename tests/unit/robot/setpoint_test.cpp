@@ -14,12 +14,9 @@
 
 namespace fr = focrt::robot;
 namespace fi = focrt::interfaces;
-using robot_test::load;
-using robot_test::states;
+using namespace robot_test;  // load, states, kMs
 
 namespace {
-
-constexpr std::int64_t kMs = 1'000'000;
 
 fi::JointSetpoints setpoints(std::initializer_list<fi::JointSetpoint> joints, std::int64_t receive_ns = 0,
                              std::uint64_t seq = 1) {

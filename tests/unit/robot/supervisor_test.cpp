@@ -10,12 +10,9 @@
 
 namespace fr = focrt::robot;
 namespace fi = focrt::interfaces;
-using robot_test::load;
-using robot_test::states;
+using namespace robot_test;  // load, states, kMs
 
 namespace {
-
-constexpr std::int64_t kMs = 1'000'000;
 
 fi::JointCommands torque_cmds(const focrt::config::Deployment& d, std::uint64_t seq, std::uint64_t source_seq,
                               std::initializer_list<double> tau) {

@@ -3,12 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
 
 namespace robot_test {
+
+inline constexpr std::int64_t kMs = 1'000'000;  // one millisecond in nanoseconds
 
 inline focrt::config::Deployment load(const std::string& name) {
   auto d = focrt::config::load_deployment(std::string(FOCRT_CONFIG_DIR) + "/" + name);
