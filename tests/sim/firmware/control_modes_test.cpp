@@ -198,10 +198,10 @@ TEST(SilImpedance, MaximumTorqueIsNeverExceeded) {
   EXPECT_LE(max_true, 0.12 * 1.05);
 }
 
-double top_speed_rev_s(bool fw) {
+double top_speed_rev_s(bool field_weakening) {
   auto rig = x4114_rig<double>();
-  rig.servo.fw_enable = fw;
-  rig.servo.fw_max_id_A = 15.0;
+  rig.servo.field_weakening_enable = field_weakening;
+  rig.servo.field_weakening_max_id_A = 15.0;
   rig.servo.max_current_A = 20.0;
   rig.servo.peak_current_A = 20.0;
   rig.servo.max_velocity_rev_s = 1000.0;

@@ -71,7 +71,7 @@ TEST(FirmwareSchema, TableIsWhatTheFirmwaresVisitorDeclaresInItsOrder) {
 }
 
 TEST(FirmwareSchema, TypesAreTheFirmwareMembersTypes) {
-  EXPECT_EQ(find_firmware_key("servo.fw_enable")->type, FirmwareKeyType::kBool);
+  EXPECT_EQ(find_firmware_key("servo.field_weakening_enable")->type, FirmwareKeyType::kBool);
   EXPECT_EQ(find_firmware_key("motor.invert")->type, FirmwareKeyType::kBool);
   EXPECT_EQ(find_firmware_key("servo.timeout_mode")->type, FirmwareKeyType::kInteger);
   EXPECT_EQ(find_firmware_key("encoder.cpr")->type, FirmwareKeyType::kInteger);
@@ -108,10 +108,10 @@ TEST(FirmwareSchema, DefaultsAreADefaultConstructedServoConfigsFields) {
       {"servo.default_accel_limit", c.default_accel_limit_rev_s2},
       {"servo.flux_brake_min_voltage", c.flux_brake_min_voltage_V},
       {"servo.flux_brake_resistance_ohm", c.flux_brake_resistance_ohm},
-      {"servo.fw_enable", c.fw_enable ? 1.0 : 0.0},
-      {"servo.fw_threshold", c.fw_threshold},
-      {"servo.fw_gain_A_s", c.fw_gain_A_s},
-      {"servo.fw_max_id_A", c.fw_max_id_A},
+      {"servo.field_weakening_enable", c.field_weakening_enable ? 1.0 : 0.0},
+      {"servo.field_weakening_threshold", c.field_weakening_threshold},
+      {"servo.field_weakening_gain_A_s", c.field_weakening_gain_A_s},
+      {"servo.field_weakening_max_id_A", c.field_weakening_max_id_A},
       {"servo.delay_comp_periods", c.delay_comp_periods},
       {"encoder.cpr", c.encoder_cpr},
       {"encoder.pll_filter_hz", c.encoder_pll_filter_Hz},

@@ -54,7 +54,7 @@ TEST(ServoConfig, SeedAndMoteusKeysExist) {
        {"servo.pid_dq.kp", "servo.pid_dq.ki", "servo.pid_position.kp", "servo.pid_position.ki",
         "servo.pid_position.kd", "servo.max_current_A", "servo.derate_temperature", "servo.fault_temperature",
         "servo.default_timeout_s", "servo.pwm_rate_hz", "servo.max_voltage", "servo.max_velocity",
-        "servo.flux_brake_min_voltage", "servo.fw_enable", "motor.invert", "motor.poles",
+        "servo.flux_brake_min_voltage", "servo.field_weakening_enable", "motor.invert", "motor.poles",
         "motor.resistance_ohm", "motor.inductance_H", "motor.Kv"}) {
     EXPECT_TRUE(config_get(c, k).has_value()) << k;
   }

@@ -19,14 +19,14 @@ TEST(FwCanFlash, SavedConfigLoadsBackFieldForField) {
   cfg.pid_dq_kp_V_A = 0.125f;
   cfg.max_current_A = 12.5f;
   cfg.motor_poles = 14;
-  cfg.fw_enable = true;
+  cfg.field_weakening_enable = true;
   ASSERT_TRUE(save_config(flash, cfg));
   ServoConfig<float> out;
   ASSERT_EQ(load_config(flash.bytes(), ServoConfig<float>{}, out), FlashLoad::kOk);
   EXPECT_EQ(out.pid_dq_kp_V_A, 0.125f);
   EXPECT_EQ(out.max_current_A, 12.5f);
   EXPECT_EQ(out.motor_poles, 14);
-  EXPECT_TRUE(out.fw_enable);
+  EXPECT_TRUE(out.field_weakening_enable);
   EXPECT_TRUE(std::isnan(out.pid_dq_ki_V_A_s));  // NaN ("from the bandwidth") survives too
 }
 

@@ -55,10 +55,10 @@ struct ServoConfig {
   T default_accel_limit_rev_s2 = kNaN;
   T flux_brake_min_voltage_V = T(44);
   T flux_brake_resistance_ohm = T(0.1);
-  bool fw_enable = false;
-  T fw_threshold = T(0.95);
-  T fw_gain_A_s = T(50000);
-  T fw_max_id_A = T(10);
+  bool field_weakening_enable = false;
+  T field_weakening_threshold = T(0.95);
+  T field_weakening_gain_A_s = T(50000);
+  T field_weakening_max_id_A = T(10);
   T delay_comp_periods = T(1.5);
   // encoder.*
   std::uint32_t encoder_cpr = 16384;
@@ -152,15 +152,17 @@ struct ServoConfig {
     a->visit(FieldInfo{"servo.flux_brake_resistance_ohm", "ohm", 0.001f, 100.0f, false,
                        "flux braking: d current = (Vbus − flux_brake_min_voltage) / this"},
              &flux_brake_resistance_ohm);
-    a->visit(FieldInfo{"servo.fw_enable", "bool", 0.0f, 1.0f, false, "field weakening on"}, &fw_enable);
-    a->visit(FieldInfo{"servo.fw_threshold", "", 0.5f, 1.0f, false,
+    a->visit(FieldInfo{"servo.field_weakening_enable", "bool", 0.0f, 1.0f, false, "field weakening on"},
+             &field_weakening_enable);
+    a->visit(FieldInfo{"servo.field_weakening_threshold", "", 0.5f, 1.0f, false,
                        "field weakening starts at this fraction of the available voltage"},
-             &fw_threshold);
-    a->visit(FieldInfo{"servo.fw_gain_A_s", "A/s", 0.0f, 1e7f, false, "field-weakening integrator gain"},
-             &fw_gain_A_s);
-    a->visit(FieldInfo{"servo.fw_max_id_A", "A", 0.0f, 500.0f, false,
+             &field_weakening_threshold);
+    a->visit(FieldInfo{"servo.field_weakening_gain_A_s", "A/s", 0.0f, 1e7f, false,
+                       "field-weakening integrator gain"},
+             &field_weakening_gain_A_s);
+    a->visit(FieldInfo{"servo.field_weakening_max_id_A", "A", 0.0f, 500.0f, false,
                        "largest negative d current field weakening applies"},
-             &fw_max_id_A);
+             &field_weakening_max_id_A);
     a->visit(FieldInfo{"servo.delay_comp_periods", "periods", 0.0f, 3.0f, false,
                        "PWM periods the inverse Park angle is advanced to compensate the loop delay"},
              &delay_comp_periods);

@@ -106,10 +106,10 @@ template <typename T>
     cl->max_voltage_ratio = c.max_voltage_ratio;
     d.current_loop = *cl;
   }
-  d.field_weakening.enabled = c.fw_enable;
-  d.field_weakening.voltage_threshold_ratio = c.fw_threshold;
-  d.field_weakening.gain_A_s = c.fw_gain_A_s;
-  d.field_weakening.max_negative_id_A = c.fw_max_id_A;
+  d.field_weakening.enabled = c.field_weakening_enable;
+  d.field_weakening.voltage_threshold_ratio = c.field_weakening_threshold;
+  d.field_weakening.gain_A_s = c.field_weakening_gain_A_s;
+  d.field_weakening.max_negative_id_A = c.field_weakening_max_id_A;
   d.field_weakening.max_current_A = c.peak_current_A;
   d.field_weakening.ts_s = d.ts_s;
   d.position_gains = {c.pid_position_kp_Nm_rev, c.pid_position_ki_Nm_rev_s, c.pid_position_kd_Nm_s_rev,
