@@ -34,7 +34,7 @@ focrt_ros2_reader(ros2_joint_state_reader_typeless ${ros2_from_msg} -t)
 focrt_ros2_reader(ros2_joint_state_reader_nested ${CMAKE_CURRENT_SOURCE_DIR}/ros2_joint_state_nested.idl)
 
 add_executable(telemetry_subscriber telemetry_subscriber.cpp)
-target_link_libraries(telemetry_subscriber PRIVATE focrt::telemetry)
+target_link_libraries(telemetry_subscriber PRIVATE focrt::telemetry focrt::test_support)
 
 focrt_add_gtest(NAME test_telemetry_dds LABEL integration RUN_SERIAL TIMEOUT 120
   SOURCES telemetry_dds_test.cpp

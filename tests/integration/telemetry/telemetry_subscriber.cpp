@@ -14,6 +14,7 @@
 #include <string>
 
 #include "focrt/telemetry/endpoint.hpp"
+#include "focrt/test/motor_states_subscriber.hpp"
 
 namespace ft = focrt::telemetry;
 
@@ -26,48 +27,24 @@ ft::DdsConfig dds(const char* domain) {
 }
 
 int run_seq(const ft::Participant& p, const std::string& robot, std::uint64_t count, double timeout_s) {
-  std::string error;
-  auto r =
-      ft::Reader<focrt_msg_MotorStates>::create(p, ft::dds_topic_name(ft::TopicKind::kMotorStates, robot),
-                                                ft::qos_for(ft::TopicKind::kMotorStates), &error);
-  if (!r) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 3;
-  }
-  std::printf("READY\n");
-  std::fflush(stdout);
+  auto r = focrt::test::open_motor_states_reader(p, robot);
+  if (!r) return 3;
   // MATCHED once a writer is discovered, so a test can start its stream only then.
   for (int i = 0; i < 10000; ++i) {
-    dds_subscription_matched_status_t st{};
-    if (dds_get_subscription_matched_status(r->handle(), &st) >= 0 && st.current_count > 0) {
+    if (focrt::test::writer_matched(*r)) {
       std::printf("MATCHED\n");
       std::fflush(stdout);
       break;
     }
     dds_sleepfor(DDS_MSECS(1));
   }
-  std::uint64_t received = 0, first = 0, last = 0, gaps = 0, out_of_order = 0, duplicates = 0;
+  focrt::test::SeqCounter seq;
   const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
-  while (received < count && dds_time() < deadline) {
+  while (seq.received < count && dds_time() < deadline) {
     if (r->wait(DDS_MSECS(50)) != ft::Status::kOk) continue;
-    r->take_each([&](const focrt_msg_MotorStates& s, const dds_sample_info_t&) {
-      if (received == 0) {
-        first = s.seq;
-      } else if (s.seq == last + 1) {
-      } else if (s.seq > last + 1) {
-        gaps += s.seq - last - 1;
-      } else if (s.seq == last) {
-        ++duplicates;
-      } else {
-        ++out_of_order;
-      }
-      last = s.seq;
-      ++received;
-    });
+    r->take_each([&](const focrt_msg_MotorStates& s, const dds_sample_info_t&) { seq.add(s.seq); });
   }
-  std::printf("RESULT received %" PRIu64 " first %" PRIu64 " last %" PRIu64 " gaps %" PRIu64
-              " out_of_order %" PRIu64 " duplicates %" PRIu64 "\n",
-              received, first, last, gaps, out_of_order, duplicates);
+  seq.print_result();
   return 0;
 }
 

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "focrt/telemetry/endpoint.hpp"
+#include "focrt/test/motor_states_subscriber.hpp"
 
 namespace ft = focrt::telemetry;
 
@@ -24,11 +25,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) {
   g_stop = 1;
-}
-
-bool matched(const ft::Reader<focrt_msg_MotorStates>& r) {
-  dds_subscription_matched_status_t st{};
-  return dds_get_subscription_matched_status(r.handle(), &st) >= 0 && st.current_count > 0;
 }
 
 }  // namespace
@@ -56,21 +52,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 3;
   }
-  auto r =
-      ft::Reader<focrt_msg_MotorStates>::create(*p, ft::dds_topic_name(ft::TopicKind::kMotorStates, argv[3]),
-                                                ft::qos_for(ft::TopicKind::kMotorStates), &error);
-  if (!r) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 3;
-  }
-  std::printf("READY\n");
-  std::fflush(stdout);
+  auto r = focrt::test::open_motor_states_reader(*p, argv[3]);
+  if (!r) return 3;
 
   const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(std::atof(argv[4]) * 1e9);
   bool said_matched = false;
-  std::uint64_t received = 0, first = 0, last = 0, gaps = 0, out_of_order = 0, duplicates = 0;
+  focrt::test::SeqCounter seq;
   while (!g_stop && dds_time() < deadline) {
-    if (!said_matched && matched(*r)) {
+    if (!said_matched && focrt::test::writer_matched(*r)) {
       said_matched = true;
       std::printf("MATCHED\n");
       std::fflush(stdout);
@@ -81,26 +70,14 @@ int main(int argc, char** argv) {
     }
     if (r->wait(DDS_MSECS(20)) != ft::Status::kOk) continue;
     r->take_each([&](const focrt_msg_MotorStates& s, const dds_sample_info_t&) {
-      if (received == 0) {
-        first = s.seq;
+      if (seq.received == 0) {
         std::printf("FIRST %" PRIu64 "\n", s.seq);
         std::fflush(stdout);
-      } else if (s.seq > last + 1) {
-        gaps += s.seq - last - 1;
-      } else if (s.seq == last) {
-        ++duplicates;
-      } else if (s.seq < last) {
-        ++out_of_order;
       }
-      if (received == 0 || s.seq > last) last = s.seq;
-      ++received;
+      seq.add(s.seq);
     });
   }
-  if (mode == "follow") {
-    std::printf("RESULT received %" PRIu64 " first %" PRIu64 " last %" PRIu64 " gaps %" PRIu64
-                " out_of_order %" PRIu64 " duplicates %" PRIu64 "\n",
-                received, first, last, gaps, out_of_order, duplicates);
-  }
+  if (mode == "follow") seq.print_result();
   std::fflush(stdout);
   return 0;
 }
