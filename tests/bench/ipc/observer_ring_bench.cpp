@@ -15,6 +15,7 @@
 
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/observer_ring.hpp"
+#include "focrt/rt/clock.hpp"
 
 namespace fi = focrt::interfaces;
 using focrt::ipc::RingReader;
@@ -22,11 +23,7 @@ using focrt::ipc::RingWriter;
 
 namespace {
 
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using focrt::rt::now_ns;
 
 void print_percentiles(const char* what, std::vector<std::int64_t> v, double scale, const char* unit) {
   std::sort(v.begin(), v.end());
@@ -43,7 +40,7 @@ fi::MotorStates sample(std::uint64_t k) {
   m.motor_count = 12;
   m.seq = k;
   for (std::uint32_t i = 0; i < 12; ++i) m.motors[i].position_rad = 0.001 * static_cast<double>(k);
-  m.publish_time_ns = mono_ns();
+  m.publish_time_ns = now_ns();
   return m;
 }
 
@@ -70,11 +67,11 @@ int main() {
   tk.reserve(kN);
   for (int i = 0; i < kN; ++i) {
     m.seq = static_cast<std::uint64_t>(i);
-    const std::int64_t t0 = mono_ns();
+    const std::int64_t t0 = now_ns();
     writer.write(&m, sizeof m);
-    const std::int64_t t1 = mono_ns();
+    const std::int64_t t1 = now_ns();
     (void)reader.take(&out, sizeof out);
-    const std::int64_t t2 = mono_ns();
+    const std::int64_t t2 = now_ns();
     wr.push_back(t1 - t0);
     tk.push_back(t2 - t1);
   }
@@ -100,7 +97,7 @@ int main() {
         (void)RingReader::wait_any(one, 1'000'000'000);
         continue;
       }
-      lat.push_back(mono_ns() - got.publish_time_ns);
+      lat.push_back(now_ns() - got.publish_time_ns);
     }
     if (write(pipefd[1], lat.data(), lat.size() * sizeof(std::int64_t)) < 0) _exit(1);
     _exit(0);
@@ -111,16 +108,16 @@ int main() {
   const bool fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
   usleep(200'000);  // the reader attaches and goes to sleep
   std::vector<std::int64_t> woke_write;
-  std::int64_t next = mono_ns();
+  std::int64_t next = now_ns();
   for (int k = 0; k < kWakes + 50; ++k) {
     next += 1'000'000;
     timespec ts{static_cast<time_t>(next / 1'000'000'000), static_cast<long>(next % 1'000'000'000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     fi::MotorStates s = sample(static_cast<std::uint64_t>(k));
-    const std::int64_t t0 = mono_ns();
+    const std::int64_t t0 = now_ns();
     s.publish_time_ns = t0;
     writer.write(&s, sizeof s);
-    woke_write.push_back(mono_ns() - t0);
+    woke_write.push_back(now_ns() - t0);
   }
   std::vector<std::int64_t> lat(kWakes);
   std::size_t got = 0;

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "focrt/rt/clock.hpp"
 #include "focrt/telemetry/bridge.hpp"
 #include "focrt/telemetry/endpoint.hpp"
 
@@ -33,11 +34,7 @@ namespace {
 constexpr std::uint32_t kDomain = 60;
 constexpr int kMotors = 12;
 
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using focrt::rt::now_ns;
 
 // At 1 kHz: clock_nanosleep, as the real bridge would idle (so the CPU figure is the bridge's own). Above
 // 2 kHz: sleep most of the way and spin the rest, since clock_nanosleep alone overshoots by tens of us on

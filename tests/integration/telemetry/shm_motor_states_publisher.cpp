@@ -14,15 +14,12 @@
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/ports.hpp"
 #include "focrt/ipc/runtime.hpp"
+#include "focrt/rt/clock.hpp"
 
 namespace fi = focrt::interfaces;
 
 namespace {
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using focrt::rt::now_ns;
 }  // namespace
 
 int main(int argc, char** argv) {

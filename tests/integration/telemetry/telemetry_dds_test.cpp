@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "focrt/rt/clock.hpp"
 #include "focrt/telemetry/bridge.hpp"
 #include "focrt/test/child_process.hpp"
 
@@ -61,14 +62,10 @@ fi::MotorStates twelve_motor_sample(std::uint64_t seq, std::int64_t t_ns) {
   return s;
 }
 
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using focrt::rt::now_ns;
 
 void sleep_until(std::int64_t t_ns) {
-  timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
+  const timespec ts = focrt::rt::to_timespec(t_ns);
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
 }

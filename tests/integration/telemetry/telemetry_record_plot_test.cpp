@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "focrt/rt/clock.hpp"
 #include "focrt/telemetry/bridge.hpp"
 #include "focrt/telemetry/record_file.hpp"
 #include "focrt/telemetry/tools.hpp"
@@ -34,11 +35,7 @@ constexpr std::uint32_t kDomain = 52;
 constexpr int kMotors = 4;
 constexpr int kSamples = 2000;  // 2 s at 1 kHz
 
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using focrt::rt::now_ns;
 
 bool is_png(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

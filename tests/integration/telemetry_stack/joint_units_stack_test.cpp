@@ -32,6 +32,7 @@
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/ports.hpp"
 #include "focrt/motor/presets.hpp"
+#include "focrt/rt/clock.hpp"
 #include "focrt/sim/sim_truth.hpp"
 #include "focrt/telemetry/convert.hpp"
 #include "focrt/telemetry/endpoint.hpp"
@@ -57,9 +58,7 @@ constexpr double kKneeGear = 6.0;
 // The leg of sim_leg.yaml (simulation.leg) and its motors' class (sim_preset x4114_class).
 constexpr double kL1 = 0.12, kL2 = 0.12, kM1 = 0.3, kM2 = 0.2, kG = 9.81, kJointDamping = 0.01;
 
-std::int64_t now_ns() {
-  return focrt::rt::now_ns();
-}
+using focrt::rt::now_ns;
 
 // sim_leg.yaml as shipped, except the knee (direction −1, gear 6, and its velocity limit 8 rad/s, which
 // the transport's int16 velocity register still reads at 6:1: 30 rad/s would be 28.6 rev/s at the rotor,
