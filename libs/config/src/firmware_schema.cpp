@@ -68,6 +68,7 @@ std::string default_text(const FirmwareKey& k) {
 std::string range_text(const FirmwareKey& k) {
   if (k.type == FirmwareKeyType::kBool) return "false, true (or 0, 1)";
   const double min = static_cast<double>(k.min), max = static_cast<double>(k.max);
+  if (k.min_or_max_only) return num(min) + " or " + num(max);
   std::string r = std::isinf(max) ? ">= " + num(min) : num(min) + " .. " + num(max);
   if (k.nan_allowed) r += ", or NaN";
   return r;
@@ -80,6 +81,7 @@ bool firmware_accepts(const FirmwareKey& k, double value) {
   // The firmware parses the value into a float and checks that float (fw::config_set).
   const float f = static_cast<float>(value);
   if (k.type != FirmwareKeyType::kNumber && f != std::floor(f)) return false;
+  if (k.min_or_max_only) return f == k.min || f == k.max;
   return f >= k.min && f <= k.max;
 }
 

@@ -222,6 +222,18 @@ TEST(FirmwareSchema, ValuesTheFirmwareRefusesAreErrorsWithFileLineAndKey) {
   EXPECT_EQ(d.error(), expected);
 }
 
+// servo.timeout_mode takes 0 or 12 (the only modes the watchdog can leave the motor in): 5 is refused by the
+// deployment loader, naming both values, and 0 loads.
+TEST(FirmwareSchema, TimeoutModeBetweenItsTwoValuesIsAnError) {
+  const std::string text = kDeployment + "      servo.timeout_mode: 5\n";
+  const auto d = load_deployment_from_string(text, "fw.yaml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error(),
+            "fw.yaml:" + where(text, "5\n") +
+                ": motors[0].firmware.servo.timeout_mode: 5 does not work: the firmware takes 0 or 12");
+  EXPECT_TRUE(load_deployment_from_string(kDeployment + "      servo.timeout_mode: 0\n", "fw.yaml").ok());
+}
+
 TEST(FirmwareSchema, BoundsAreTheFirmwaresFloatBounds) {
   // 0.1 is below the float 0.1f the firmware compares against when read as a double; the firmware converts
   // the value to float first and accepts it, so the host must too.
@@ -264,7 +276,7 @@ TEST(FirmwareSchema, MarkdownHasOneRowPerKeyWithItsTypeDefaultAndRange) {
   EXPECT_NE(md.find("| `servo.pwm_rate_hz` | number | 40000 | 15000 .. 60000 | Hz | "), std::string::npos)
       << md;
   EXPECT_NE(md.find("| `servo.pid_dq.kp` | number | NaN | 0 .. 1000, or NaN | V/A | "), std::string::npos);
-  EXPECT_NE(md.find("| `servo.timeout_mode` | integer | 12 | 0 .. 12 | mode | "), std::string::npos);
+  EXPECT_NE(md.find("| `servo.timeout_mode` | integer | 12 | 0 or 12 | mode | "), std::string::npos);
   EXPECT_NE(md.find("| `motor.invert` | bool | false | false, true (or 0, 1) |  | "), std::string::npos);
   EXPECT_NE(md.find("| `servo.default_accel_limit` | number | NaN | >= 0, or NaN | rev/s^2 | "),
             std::string::npos);

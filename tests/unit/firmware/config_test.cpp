@@ -86,6 +86,19 @@ TEST(ServoConfig, SetRejectsOutOfRangeUnknownAndNonIntegral) {
   EXPECT_TRUE(c.motor_invert);
 }
 
+// servo.timeout_mode has two values that work, 0 (freewheel) and 12 (damping); nothing between is taken.
+TEST(ServoConfig, TimeoutModeTakesOnlyZeroOrTwelve) {
+  ServoConfig<float> c;
+  for (const float v : {1.0f, 5.0f, 10.0f, 11.0f, -1.0f, 13.0f}) {
+    EXPECT_EQ(config_set(c, "servo.timeout_mode", v), ConfigSetResult::kOutOfRange) << v;
+  }
+  EXPECT_EQ(c.timeout_mode, 12);
+  EXPECT_EQ(config_set(c, "servo.timeout_mode", 0.0f), ConfigSetResult::kOk);
+  EXPECT_EQ(c.timeout_mode, 0);
+  EXPECT_EQ(config_set(c, "servo.timeout_mode", 12.0f), ConfigSetResult::kOk);
+  EXPECT_EQ(c.timeout_mode, 12);
+}
+
 TEST(DerivedParams, CurrentGainsFromBandwidthCancelThePlantPole) {
   ServoConfig<double> c;
   auto d = derive(c);

@@ -23,6 +23,7 @@ struct FieldInfo {
   float max;
   bool nan_allowed = false;
   const char* doc = "";  // one line for the documentation (docs/firmware.md's table is generated from it)
+  bool min_or_max_only = false;  // two choices, min and max: nothing between them works
 };
 
 template <typename T>
@@ -125,10 +126,9 @@ struct ServoConfig {
     a->visit(FieldInfo{"servo.default_timeout_s", "s", 0.0f, 100.0f, true,
                        "command watchdog in modes 8, 9, 10, 12 (mode 11 when it fires); NaN: off"},
              &default_timeout_s);
-    a->visit(
-        FieldInfo{"servo.timeout_mode", "mode", 0.0f, 12.0f, false,
-                  "what the watchdog leaves the motor in: 12 damping, 0 freewheel (no other value works)"},
-        &timeout_mode);
+    a->visit(FieldInfo{"servo.timeout_mode", "mode", 0.0f, 12.0f, false,
+                       "what the watchdog leaves the motor in: 12 damping, 0 freewheel", true},
+             &timeout_mode);
     a->visit(FieldInfo{"servo.max_voltage", "V", 5.0f, 100.0f, false,
                        "bus over-voltage fault (fault 34); above min_voltage"},
              &max_voltage_V);
@@ -212,6 +212,7 @@ namespace detail {
 
 inline bool in_range(const FieldInfo& f, float v) {
   if (std::isnan(v)) return f.nan_allowed;
+  if (f.min_or_max_only) return v == f.min || v == f.max;
   return v >= f.min && v <= f.max;
 }
 

@@ -75,7 +75,6 @@ template <typename T>
   if (!(c.fault_temperature_C > c.derate_temperature_C)) return std::nullopt;
   if (!(c.max_voltage_V > c.min_voltage_V)) return std::nullopt;
   if (!(c.peak_current_A >= c.max_current_A)) return std::nullopt;
-  if (c.timeout_mode != 0 && c.timeout_mode != 12) return std::nullopt;
   DerivedParams<T> d;
   d.pwm_rate_Hz = c.pwm_rate_Hz;
   d.ts_s = T(1) / c.pwm_rate_Hz;

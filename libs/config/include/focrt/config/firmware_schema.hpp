@@ -37,8 +37,9 @@ struct FirmwareKey {
   // The firmware's range, in the float32 it compares a value in (a value is converted to float first).
   float min = 0.0f;
   float max = 0.0f;
-  bool nan_allowed = false;    // NaN = "not set" (e.g. gains derived from the bandwidth)
-  double default_value = 0.0;  // the field of a default-constructed FirmwareSettings (booleans 0/1)
+  bool nan_allowed = false;      // NaN = "not set" (e.g. gains derived from the bandwidth)
+  double default_value = 0.0;    // the field of a default-constructed FirmwareSettings (booleans 0/1)
+  bool min_or_max_only = false;  // two choices, min and max (e.g. servo.timeout_mode: 0 or 12)
 };
 
 namespace detail {
@@ -69,8 +70,15 @@ struct FirmwareKeyCollector {
   std::size_t at = 0;
   template <class V>
   constexpr void visit(const fw::FieldInfo& f, V* v) {
-    keys[at++] = FirmwareKey{f.key, f.unit, f.doc,         firmware_key_type<V>(),
-                             f.min, f.max,  f.nan_allowed, static_cast<double>(*v)};
+    keys[at++] = FirmwareKey{f.key,
+                             f.unit,
+                             f.doc,
+                             firmware_key_type<V>(),
+                             f.min,
+                             f.max,
+                             f.nan_allowed,
+                             static_cast<double>(*v),
+                             f.min_or_max_only};
   }
 };
 
@@ -107,7 +115,8 @@ constexpr const FirmwareKey* find_firmware_key(std::string_view key) {
 }
 
 // True when the firmware accepts `value` for `k` field by field, as its `conf set` checks it: converted to
-// float32, NaN only where allowed, a whole number for integers and booleans (0 or 1), inside [min, max].
+// float32, NaN only where allowed, a whole number for integers and booleans (0 or 1), inside [min, max]
+// (min or max exactly for a key with two choices).
 bool firmware_accepts(const FirmwareKey& k, double value);
 
 // One setting the deployment makes: what the supervisor pushes.

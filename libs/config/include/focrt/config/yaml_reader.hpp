@@ -390,6 +390,13 @@ class YamlReader {
         error(v, p, "expected a whole number, got " + v.Scalar());
         continue;
       }
+      if (!firmware_accepts(fk, d) && fk.min_or_max_only) {
+        error(v, p,
+              number_text(d) + " does not work: the firmware takes " +
+                  number_text(static_cast<double>(fk.min)) + " or " +
+                  number_text(static_cast<double>(fk.max)));
+        continue;
+      }
       if (!firmware_accepts(fk, d)) {
         const std::string unit = fk.unit.empty() ? "" : " " + std::string(fk.unit);
         const double max = static_cast<double>(fk.max);
