@@ -305,7 +305,7 @@ int Launch::run() {
   }
 
   // 3. The processes, in order, each after the previous one reported ready. Observer rings left by
-  // SIGKILLed writers of an earlier run go first (a restarted writer would continue them).
+  // SIGKILLed writers of a stack started before this one go first (a restarted writer would continue them).
   if (h_.remove_stale_rings) ipc::remove_stale_observer_rings(d_.robot);
   ProcessGroup group;
   bool failed = false;

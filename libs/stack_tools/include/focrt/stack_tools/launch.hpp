@@ -70,7 +70,7 @@ struct LaunchHooks {
   StackPlanner plan;                     // default: plan_stack (every child with notify_ready)
   std::unique_ptr<RoudiControl> roudi;   // default: system_roudi()
   std::function<bool()> stop_requested;  // default: SIGTERM/SIGINT (run() installs the handlers)
-  bool remove_stale_rings = true;        // observer rings a SIGKILLed writer of an earlier run left
+  bool remove_stale_rings = true;        // observer rings a SIGKILLed writer of an older stack left
   std::FILE* out = stdout;               // status line, summary
   std::FILE* err = stderr;               // progress and problems, "focrt launch: ..."
   std::chrono::milliseconds poll_period{50};
