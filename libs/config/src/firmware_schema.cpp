@@ -1,4 +1,5 @@
 #include "focrt/config/firmware_schema.hpp"
+#include "focrt/config/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -37,16 +38,6 @@ struct ValueCollector {
   }
 };
 
-std::string num(double v) {
-  std::ostringstream os;
-  if (v == std::floor(v) && std::fabs(v) < 1e15) {
-    os << static_cast<long long>(v);
-  } else {
-    os << v;
-  }
-  return os.str();
-}
-
 std::string type_text(FirmwareKeyType t) {
   switch (t) {
     case FirmwareKeyType::kInteger:
@@ -62,14 +53,14 @@ std::string type_text(FirmwareKeyType t) {
 std::string default_text(const FirmwareKey& k) {
   if (k.type == FirmwareKeyType::kBool) return k.default_value != 0.0 ? "true" : "false";
   if (std::isnan(k.default_value)) return "NaN";
-  return num(k.default_value);
+  return number_text(k.default_value);
 }
 
 std::string range_text(const FirmwareKey& k) {
   if (k.type == FirmwareKeyType::kBool) return "false, true (or 0, 1)";
   const double min = static_cast<double>(k.min), max = static_cast<double>(k.max);
-  if (k.min_or_max_only) return num(min) + " or " + num(max);
-  std::string r = std::isinf(max) ? ">= " + num(min) : num(min) + " .. " + num(max);
+  if (k.min_or_max_only) return number_text(min) + " or " + number_text(max);
+  std::string r = std::isinf(max) ? ">= " + number_text(min) : number_text(min) + " .. " + number_text(max);
   if (k.nan_allowed) r += ", or NaN";
   return r;
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "focrt/config/firmware_schema.hpp"
+#include "focrt/config/number_text.hpp"
 #include "focrt/config/schema.hpp"
 #include "focrt/config/yaml_reader.hpp"
 
@@ -60,24 +61,15 @@ class SchemaDoc {
   }
 
  private:
-  static std::string num(double v) {
-    std::ostringstream os;
-    if (v == std::floor(v) && std::fabs(v) < 1e15) {
-      os << static_cast<long long>(v);
-    } else {
-      os << v;
-    }
-    return os.str();
-  }
   static std::string range_text(const Schema& s) {
     if (!s.choices.empty()) {
       std::string c;
       for (std::string_view x : s.choices) c += (c.empty() ? "" : ", ") + std::string(x);
       return c;
     }
-    if (s.min && s.max) return num(*s.min) + " .. " + num(*s.max);
-    if (s.min) return ">= " + num(*s.min);
-    if (s.max) return "<= " + num(*s.max);
+    if (s.min && s.max) return number_text(*s.min) + " .. " + number_text(*s.max);
+    if (s.min) return ">= " + number_text(*s.min);
+    if (s.max) return "<= " + number_text(*s.max);
     return "";
   }
   void add(const std::string& path, std::string type, std::string def, const Schema& s,
@@ -92,7 +84,7 @@ class SchemaDoc {
                                                                             const Schema& s) {
     add(p, "integer", std::to_string(v), s);
   }
-  void describe(const std::string& p, double& v, const Schema& s) { add(p, "number", num(v), s); }
+  void describe(const std::string& p, double& v, const Schema& s) { add(p, "number", number_text(v), s); }
   void describe(const std::string& p, std::string& v, const Schema& s) {
     add(p, "string", v.empty() ? "\"\"" : "\"" + v + "\"", s);
   }
@@ -112,7 +104,7 @@ class SchemaDoc {
   template <class T, std::size_t N>
   void describe(const std::string& p, std::array<T, N>& v, const Schema& s) {
     std::string def = "[";
-    for (std::size_t i = 0; i < N; ++i) def += (i ? ", " : "") + num(static_cast<double>(v[i]));
+    for (std::size_t i = 0; i < N; ++i) def += (i ? ", " : "") + number_text(static_cast<double>(v[i]));
     add(p, "[number × " + std::to_string(N) + "]", def + "]", s);
   }
   template <class T>

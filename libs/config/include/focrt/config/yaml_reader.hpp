@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "focrt/config/firmware_schema.hpp"
+#include "focrt/config/number_text.hpp"
 #include "focrt/config/schema.hpp"
 
 namespace focrt::config {
@@ -126,16 +127,6 @@ class YamlReader {
       default:
         return "an undefined value";
     }
-  }
-
-  static std::string number_text(double v) {
-    std::ostringstream os;
-    if (v == std::floor(v) && std::fabs(v) < 1e15) {
-      os << static_cast<long long>(v);
-    } else {
-      os << v;
-    }
-    return os.str();
   }
 
   void check_range(const YAML::Node& n, const std::string& path, double v, const Schema& s) {
