@@ -29,23 +29,28 @@ std::unique_ptr<sil::SilController<T>> make(const Rig<T>& r, sil::SilOptions<T> 
   return std::make_unique<sil::SilController<T>>(r.plant, r.servo, opt);
 }
 
+// A command in `mode` with the watchdog off (NaN timeout): the simulated tests command once and run on.
 template <typename T>
-ServoCommand<T> current_cmd(T id, T iq) {
+ServoCommand<T> untimed_cmd(Mode mode) {
   ServoCommand<T> c;
-  c.mode = Mode::kCurrent;
-  c.i_d_A = id;
-  c.i_q_A = iq;
+  c.mode = mode;
   c.watchdog_timeout_s = std::numeric_limits<T>::quiet_NaN();
   return c;
 }
 
 template <typename T>
+ServoCommand<T> current_cmd(T id, T iq) {
+  ServoCommand<T> c = untimed_cmd<T>(Mode::kCurrent);
+  c.i_d_A = id;
+  c.i_q_A = iq;
+  return c;
+}
+
+template <typename T>
 ServoCommand<T> position_cmd(T pos, T vel) {
-  ServoCommand<T> c;
-  c.mode = Mode::kPosition;
+  ServoCommand<T> c = untimed_cmd<T>(Mode::kPosition);
   c.position_rev = pos;
   c.velocity_rev_s = vel;
-  c.watchdog_timeout_s = std::numeric_limits<T>::quiet_NaN();
   return c;
 }
 

@@ -4,6 +4,7 @@
 #include <pthread.h>
 
 #include <csignal>
+#include <string>
 #include <thread>
 
 #include "focrt/rt/clock.hpp"
@@ -14,23 +15,23 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-TEST(StopSignal, SigtermSetsTheProcessStopFlag) {
+// SIGTERM (systemd, focrt launch) and SIGINT (Ctrl-C) both stop a process.
+class StopSignalEach : public ::testing::TestWithParam<int> {};
+
+TEST_P(StopSignalEach, SetsTheProcessStopFlag) {
+  const int sig = GetParam();
   ASSERT_TRUE(install_stop_signal_handlers().ok());
   process_stop_flag().reset();
-  ASSERT_EQ(raise(SIGTERM), 0);
+  ASSERT_EQ(raise(sig), 0);
   EXPECT_TRUE(process_stop_flag().requested());
-  EXPECT_EQ(last_stop_signal(), SIGTERM);
+  EXPECT_EQ(last_stop_signal(), sig);
   process_stop_flag().reset();
 }
 
-TEST(StopSignal, SigintSetsTheProcessStopFlag) {
-  ASSERT_TRUE(install_stop_signal_handlers().ok());
-  process_stop_flag().reset();
-  ASSERT_EQ(raise(SIGINT), 0);
-  EXPECT_TRUE(process_stop_flag().requested());
-  EXPECT_EQ(last_stop_signal(), SIGINT);
-  process_stop_flag().reset();
-}
+INSTANTIATE_TEST_SUITE_P(StopSignal, StopSignalEach, ::testing::Values(SIGTERM, SIGINT),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return std::string(i.param == SIGTERM ? "Sigterm" : "Sigint");
+                         });
 
 TEST(StopSignal, SigtermInterruptsALoopSleepingOnALongPeriod) {
   ASSERT_TRUE(install_stop_signal_handlers().ok());
