@@ -61,3 +61,31 @@ TYPED_TEST(FastTrigTest, Atan2AxesAndOrigin) {
 
 }  // namespace
 }  // namespace focrt::foc
+
+namespace focrt::foc {
+namespace {
+
+// fast_sin_cos_turns: the header's bound, 1e-6, for |turns| <= 1e4 (the sweep steps 0.01 turn plus an
+// irrational offset, so every quadrant and both signs are met), and one turn finely.
+TYPED_TEST(FastTrigTest, SinCosOfTurnsWithinStatedBound) {
+  using T = TypeParam;
+  double worst = 0.0;
+  for (int k = -1000000; k <= 1000000; ++k) {
+    const T turns = T(k * 0.01 + 0.0031415926);
+    const SinCos<T> sc = fast_sin_cos_turns(turns);
+    const double th = 2.0 * test::kPiD * static_cast<double>(turns);  // the exact input the function saw
+    worst =
+        std::max({worst, std::abs(double(sc.sin) - std::sin(th)), std::abs(double(sc.cos) - std::cos(th))});
+  }
+  for (int k = -1000000; k <= 1000000; ++k) {
+    const T turns = T(k / 1000000.0);
+    const SinCos<T> sc = fast_sin_cos_turns(turns);
+    const double th = 2.0 * test::kPiD * static_cast<double>(turns);
+    worst =
+        std::max({worst, std::abs(double(sc.sin) - std::sin(th)), std::abs(double(sc.cos) - std::cos(th))});
+  }
+  EXPECT_LE(worst, 1e-6);
+}
+
+}  // namespace
+}  // namespace focrt::foc

@@ -124,7 +124,8 @@ class Servo {
     const T ia = adc.i_a_A;
     const T ib = d.invert ? adc.i_c_A : adc.i_b_A;
     const T ic = d.invert ? adc.i_b_A : adc.i_c_A;
-    angle_.sc = foc::fast_sin_cos(angle_.theta_rad);
+    angle_.theta_rad = foc::kTwoPi<T> * electrical_turns_;
+    angle_.sc = foc::fast_sin_cos_turns(electrical_turns_);
     const foc::Dq<T> i_meas = foc::isr_foc_measure(ia, ib, angle_.sc);
     s_.i_d_A = i_meas.d;
     s_.i_q_A = i_meas.q;
@@ -210,6 +211,7 @@ class Servo {
     current_loop_.reset(integ);  // a gain change is bumpless
     field_weakening_.configure(d.field_weakening);
     pll_.configure(d.encoder_cpr, d.encoder_pll_filter_Hz, d.ts_s);
+    target_step_rev_ = target_velocity_rev_s_ * d.ts_s;
     traj_.set_limits(limits_, d.ts_s);
   }
 
@@ -234,8 +236,8 @@ class Servo {
         ok = false;
       }
       if (ok) {
-        const T e = d.pole_pairs_signed * (pll_.measured_fraction_rev() - d.encoder_offset_rev);
-        angle_.theta_rad = foc::kTwoPi<T> * (e - control::floor_small(e));
+        // Electrical turns, not wrapped: sin/cos reduce them exactly (|e| <= the pole pairs).
+        electrical_turns_ = d.pole_pairs_signed * (pll_.measured_fraction_rev() - d.encoder_offset_rev);
       }
     } else {
       pll_started_ = false;  // re-acquire from the first good sample after a loss
@@ -268,8 +270,7 @@ class Servo {
       } else if (timing.overrun) {
         f = Fault::kPwmCycleOverrun;
       } else if (timing.cycles_per_period != 0 && timing.cycles_since_last != 0 &&
-                 (timing.cycles_since_last > timing.cycles_per_period + timing.cycles_per_period / 10 ||
-                  timing.cycles_since_last + timing.cycles_per_period / 10 < timing.cycles_per_period)) {
+                 timing_off_by_more_than_a_tenth(timing)) {
         f = Fault::kTimingViolation;
       }
       if (f != Fault::kNone) enter_fault(f);
@@ -291,6 +292,9 @@ class Servo {
 
   // RT.
   void handle_command(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
+    // The command's torque bound as position_torque() applies it (NaN: none beyond the current limit's).
+    command_max_torque_Nm_ =
+        std::isnan(cmd.max_torque_Nm) ? std::numeric_limits<T>::infinity() : std::fabs(cmd.max_torque_Nm);
     if (cmd.mode == Mode::kStopped) {
       s_.mode = Mode::kStopped;
       s_.fault = Fault::kNone;
@@ -335,6 +339,7 @@ class Servo {
       target_position_.set(cmd.position_rev);
       target_position_finite_ = std::isfinite(cmd.position_rev);
       target_velocity_rev_s_ = std::isfinite(cmd.velocity_rev_s) ? cmd.velocity_rev_s : T(0);
+      target_step_rev_ = target_velocity_rev_s_ * d.ts_s;
       limits_.max_velocity_rev_s =
           std::isnan(cmd.velocity_limit_rev_s) ? d.default_velocity_limit_rev_s : cmd.velocity_limit_rev_s;
       limits_.max_acceleration_rev_s2 =
@@ -353,16 +358,15 @@ class Servo {
     const T current_torque_limit = s_.current_limit_A * d.kt_Nm_A;
     control::PositionGains<T> g = d.position_gains;
     if (s_.mode == Mode::kPosition) {
-      if (target_position_finite_) target_position_.add(target_velocity_rev_s_ * d.ts_s);
+      // Adding 0 would leave the sum as it is (its carry is 0 from the command's set()).
+      if (target_position_finite_ && target_step_rev_ != T(0)) target_position_.add(target_step_rev_);
       const auto& sp = traj_.isr_update(target_position_.sum, target_velocity_rev_s_);
       in.position_cmd_rev = sp.position_rev;
       in.velocity_cmd_rev_s = sp.velocity_rev_s;
       in.feedforward_Nm = cmd.feedforward_Nm;
       in.kp_scale = cmd.kp_scale;
       in.kd_scale = cmd.kd_scale;
-      in.max_torque_Nm = std::isnan(cmd.max_torque_Nm)
-                             ? current_torque_limit
-                             : control::min_of(std::fabs(cmd.max_torque_Nm), current_torque_limit);
+      in.max_torque_Nm = control::min_of(command_max_torque_Nm_, current_torque_limit);
     } else {
       in.position_cmd_rev = s_.position_rev;
       in.velocity_cmd_rev_s = T(0);
@@ -406,7 +410,8 @@ class Servo {
     const T iq_lim = foc::current_circle_q_limit_A(lim, id_ref);
     T iq_ref = control::clamp_to(iq_cmd, -iq_lim, iq_lim);
     if (iq_ref != iq_cmd || id_ref != id) s_.limit = Limit::kCurrent;
-    if (std::isnan(iq_ref) || std::isnan(id_ref)) id_ref = iq_ref = T(0);
+    // Both are within ±lim unless NaN, so their sum is NaN exactly when one of them is.
+    if (std::isnan(id_ref + iq_ref)) id_ref = iq_ref = T(0);
     s_.i_d_ref_A = id_ref;
     s_.i_q_ref_A = iq_ref;
     const auto step = foc::isr_foc_current_step(current_loop_, angle_, i_meas, foc::Dq<T>{id_ref, iq_ref},
@@ -424,6 +429,13 @@ class Servo {
     hal_.isr_set_duties(PhaseDuties<T>{m.a, d.invert ? m.c : m.b, d.invert ? m.b : m.c});
     gates_ = Gates::kOn;
     hal_.isr_set_gates(Gates::kOn);
+  }
+
+  // The interval between ISR entries off the nominal period by more than 10 %: with tol = period/10, since
+  // lies outside [period - tol, period + tol] exactly when since + tol - period (unsigned) exceeds 2·tol.
+  static bool timing_off_by_more_than_a_tenth(const IsrTiming& t) {
+    const std::uint32_t tol = t.cycles_per_period / 10;
+    return t.cycles_since_last + tol - t.cycles_per_period > 2 * tol;
   }
 
   void gates_off() {
@@ -498,7 +510,10 @@ class Servo {
   control::CompensatedSum<T> target_position_{};  // advances at the commanded velocity
   bool target_position_finite_ = false;
   T target_velocity_rev_s_ = T(0);
-  foc::Dq<T> last_loop_v_{};  // the current loop's voltage and limit last period (field weakening)
+  T target_step_rev_ = T(0);  // the target's advance per period: target_velocity_rev_s_ * ts
+  T command_max_torque_Nm_ = std::numeric_limits<T>::infinity();
+  T electrical_turns_ = T(0);  // electrical angle in turns, from the last good encoder sample
+  foc::Dq<T> last_loop_v_{};   // the current loop's voltage and limit last period (field weakening)
   T last_v_limit_V_ = T(1);
 };
 

@@ -1,7 +1,8 @@
 // Fast sine/cosine and atan2 for the MCU: no tables, no libm calls, no division in sin/cos. Stated
 // bounds (verified by tests/unit/foc over dense sweeps against the libm result in double):
 //   fast_sin_cos: |error| <= 1e-6 for |theta| <= 1000 rad in float and 1e5 rad in double
-//                 (range reduction by a two-part pi/2; the polynomials alone are good to ~3e-7).
+//                 (range reduction by a two-part pi/2; the polynomials alone are good to ~3e-7);
+//   fast_sin_cos_turns: the same for an angle in turns, |error| <= 1e-6 for |turns| <= 1e4 in float.
 //   fast_atan2:   |error| <= 2e-5 rad, result in (-pi, pi], fast_atan2(0, 0) = 0.
 // These are for control, not for accumulating angles: the caller keeps angles wrapped.
 #pragma once
@@ -19,20 +20,12 @@ struct SinCos {
   T cos{};
 };
 
-// RT: sin and cos of theta together.
+namespace detail {
+// sin and cos of n*pi/2 + r for |r| <= pi/4 (+ rounding): Taylor to r^7 / r^8, truncation <= 3.2e-7 (sin),
+// 2.5e-8 (cos), then the quadrant n mod 4.
 template <typename T>
-[[nodiscard]] inline SinCos<T> fast_sin_cos(T theta_rad) {
-  // pi/2 = kHi + kLo with kHi exact in 11 bits, so n * kHi is exact for |n| < 2^13 in float.
-  constexpr T kTwoOverPi = T(2) / kPi<T>;
-  constexpr T kHi = T(1.5703125);
-  // The remainder is formed in double: pi/2 rounded to float is off by ~4e-8, which n would multiply.
-  constexpr T kLo = static_cast<T>(std::numbers::pi / 2.0 - 1.5703125);
-  const T scaled = theta_rad * kTwoOverPi;
-  const std::int32_t n = static_cast<std::int32_t>(scaled >= T(0) ? scaled + T(0.5) : scaled - T(0.5));
-  const T nf = static_cast<T>(n);
-  const T r = (theta_rad - nf * kHi) - nf * kLo;  // |r| <= pi/4 (+ rounding)
+[[nodiscard]] inline SinCos<T> sin_cos_quadrant(std::int32_t n, T r) {
   const T r2 = r * r;
-  // Taylor to r^7 / r^8 on [-pi/4, pi/4]: truncation <= 3.2e-7 (sin), 2.5e-8 (cos).
   const T s = r * (T(1) + r2 * (T(-1.0 / 6.0) + r2 * (T(1.0 / 120.0) + r2 * T(-1.0 / 5040.0))));
   const T c = T(1) + r2 * (T(-0.5) + r2 * (T(1.0 / 24.0) + r2 * (T(-1.0 / 720.0) + r2 * T(1.0 / 40320.0))));
   switch (static_cast<std::uint32_t>(n) & 3U) {
@@ -45,6 +38,35 @@ template <typename T>
     default:
       return {-c, s};
   }
+}
+
+template <typename T>
+[[nodiscard]] inline std::int32_t round_to_int(T x) {
+  return static_cast<std::int32_t>(x >= T(0) ? x + T(0.5) : x - T(0.5));
+}
+}  // namespace detail
+
+// RT: sin and cos of theta together.
+template <typename T>
+[[nodiscard]] inline SinCos<T> fast_sin_cos(T theta_rad) {
+  // pi/2 = kHi + kLo with kHi exact in 11 bits, so n * kHi is exact for |n| < 2^13 in float.
+  constexpr T kTwoOverPi = T(2) / kPi<T>;
+  constexpr T kHi = T(1.5703125);
+  // The remainder is formed in double: pi/2 rounded to float is off by ~4e-8, which n would multiply.
+  constexpr T kLo = static_cast<T>(std::numbers::pi / 2.0 - 1.5703125);
+  const std::int32_t n = detail::round_to_int(theta_rad * kTwoOverPi);
+  const T nf = static_cast<T>(n);
+  return detail::sin_cos_quadrant(n, (theta_rad - nf * kHi) - nf * kLo);  // |r| <= pi/4 (+ rounding)
+}
+
+// RT: sin and cos of the angle 2*pi*turns. The reduction to a quarter turn is exact in turns (4*turns
+// minus its nearest integer), so no two-part pi/2 is needed and the error is the polynomials' own
+// (<= 1e-6 for |turns| <= 1e4 in float): the form for an angle that comes in turns, as an encoder's does.
+template <typename T>
+[[nodiscard]] inline SinCos<T> fast_sin_cos_turns(T turns) {
+  const T q = turns * T(4);
+  const std::int32_t n = detail::round_to_int(q);
+  return detail::sin_cos_quadrant(n, (q - static_cast<T>(n)) * kHalfPi<T>);
 }
 
 // RT: atan2(y, x). Octant reduction to |z| <= 1, then the Abramowitz & Stegun 4.4.49 polynomial
