@@ -5,6 +5,9 @@ target_link_libraries(focrt_telemetry_app PUBLIC focrt::telemetry focrt::ipc foc
 
 add_executable(focrt-telemetry main.cpp)
 target_link_libraries(focrt-telemetry PRIVATE focrt_telemetry_app focrt::cli)
+# The network door carries neither robot control nor Eigen: a configure error if anything pulls them in.
+include(FocrtLinkCheck)
+focrt_forbid_links(TARGET focrt-telemetry FORBIDDEN focrt::robot Eigen3::Eigen)
 
 # Standalone tools; the focrt CLI (apps/focrt) calls the same run_echo / run_record / run_plot.
 add_executable(focrt-echo tools_main.cpp)
