@@ -1,4 +1,4 @@
-// Must-show 1: closed-loop behaviour of every control mode against the libs/motor plant, in simulated time
+// Closed-loop behaviour of every control mode against the libs/motor plant, in simulated time
 // (ISR periods). Expected values come from the physics and the configured gains, not from the code's output.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Must-show 2: every fault injected in SIL ends with the gates off (freewheel) — overcurrent in the same
+// Every fault injected in SIL ends with the gates off (freewheel) — overcurrent in the same
 // ISR that sampled it, the others within 1 ms (40 periods at 40 kHz) — with moteus' fault code, latched until
 // a stop. Brake only when commanded; nothing drives current after a fault.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Must-show 3: the Cortex-M4F self-test image run under qemu-system-arm prints its figures, and the same
+// The Cortex-M4F self-test image run under qemu-system-arm prints its figures, and the same
 // scenario (selftest_scenario.hpp) run here in host SIL float32 must give the same figures. The two runs
 // differ only in libm (newlib vs glibc sinf/cosf in the plant, a few ulps), which the closed loop keeps from
 // growing. Stated tolerances (absolute): currents 1 mA, overshoot 0.01 %, positions 1e-4 rev (1.6 encoder
