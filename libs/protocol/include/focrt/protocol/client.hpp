@@ -262,6 +262,42 @@ template <typename T>
   return std::nullopt;
 }
 
+namespace detail {
+
+// The register each ServoState field is read from: physical values, and whole numbers (mode, flags, fault).
+template <typename T>
+struct ReplyValue {
+  std::uint32_t reg;
+  T ServoState<T>::*field;
+};
+template <typename T>
+struct ReplyInteger {
+  std::uint32_t reg;
+  std::optional<std::int32_t> ServoState<T>::*field;
+};
+template <typename T>
+inline constexpr ReplyValue<T> kReplyValues[] = {
+    {reg::kPosition, &ServoState<T>::position_rev},
+    {reg::kVelocity, &ServoState<T>::velocity_rev_s},
+    {reg::kTorque, &ServoState<T>::torque_Nm},
+    {reg::kQCurrent, &ServoState<T>::q_current_A},
+    {reg::kDCurrent, &ServoState<T>::d_current_A},
+    {reg::kAbsPosition, &ServoState<T>::abs_position_rev},
+    {reg::kPower, &ServoState<T>::power_W},
+    {reg::kMotorTemperature, &ServoState<T>::motor_temperature_C},
+    {reg::kVoltage, &ServoState<T>::voltage_V},
+    {reg::kTemperature, &ServoState<T>::temperature_C},
+};
+template <typename T>
+inline constexpr ReplyInteger<T> kReplyIntegers[] = {
+    {reg::kMode, &ServoState<T>::mode},
+    {reg::kTrajectoryComplete, &ServoState<T>::trajectory_complete},
+    {reg::kHomeState, &ServoState<T>::home_state},
+    {reg::kFault, &ServoState<T>::fault},
+};
+
+}  // namespace detail
+
 // Fills `out` from a reply frame; registers not present keep their previous value (NaN / empty when `out`
 // is fresh). Returns the parse status: on a malformed frame `out` is not touched.
 template <typename T>
@@ -280,51 +316,11 @@ ParseStatus parse_servo_reply(std::span<const std::uint8_t> payload, ServoState<
     for (std::uint32_t i = 0; i < op.count; ++i) {
       const std::uint32_t number = op.start + i;
       const T x = decode_value<T>(scaling_of(number), f.value(op, i));
-      switch (number) {
-        case reg::kMode:
-          out.mode = as_int(x);
-          break;
-        case reg::kPosition:
-          out.position_rev = x;
-          break;
-        case reg::kVelocity:
-          out.velocity_rev_s = x;
-          break;
-        case reg::kTorque:
-          out.torque_Nm = x;
-          break;
-        case reg::kQCurrent:
-          out.q_current_A = x;
-          break;
-        case reg::kDCurrent:
-          out.d_current_A = x;
-          break;
-        case reg::kAbsPosition:
-          out.abs_position_rev = x;
-          break;
-        case reg::kPower:
-          out.power_W = x;
-          break;
-        case reg::kMotorTemperature:
-          out.motor_temperature_C = x;
-          break;
-        case reg::kTrajectoryComplete:
-          out.trajectory_complete = as_int(x);
-          break;
-        case reg::kHomeState:
-          out.home_state = as_int(x);
-          break;
-        case reg::kVoltage:
-          out.voltage_V = x;
-          break;
-        case reg::kTemperature:
-          out.temperature_C = x;
-          break;
-        case reg::kFault:
-          out.fault = as_int(x);
-          break;
-        default:
-          break;
+      for (const auto& r : detail::kReplyValues<T>) {
+        if (r.reg == number) out.*r.field = x;
+      }
+      for (const auto& r : detail::kReplyIntegers<T>) {
+        if (r.reg == number) out.*r.field = as_int(x);
       }
     }
   }
