@@ -108,6 +108,31 @@ const focrt_msg_MotorStates& MotorStatesConverter::convert(const interfaces::Mot
   return out_;
 }
 
+namespace {
+
+// The fields MotorCommands and JointCommands share: the stream header (which sample they answer, when they
+// were published) and each entry's targets, scales and torque limit.
+template <class In, class Out>
+void copy_command_stream_header(const In& in, Out& out, std::int64_t dds_publish_time_ns) noexcept {
+  out.seq = in.seq;
+  out.source_seq = in.source_seq;
+  out.source_sample_time_ns = in.source_sample_time_ns;
+  out.publish_time_ns = in.publish_time_ns;
+  out.dds_publish_time_ns = dds_publish_time_ns;
+}
+
+template <class In, class Out>
+void copy_command_targets(const In& in, Out& out) noexcept {
+  out.position_rad = in.position_rad;
+  out.velocity_rad_s = in.velocity_rad_s;
+  out.feedforward_torque_Nm = in.feedforward_torque_Nm;
+  out.kp_scale = in.kp_scale;
+  out.kd_scale = in.kd_scale;
+  out.max_torque_Nm = in.max_torque_Nm;
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------------------
 MotorCommandsConverter::MotorCommandsConverter() {
   bind_sequence(out_.motors, buf_.data(), buf_.size());
@@ -116,11 +141,7 @@ MotorCommandsConverter::~MotorCommandsConverter() = default;
 
 const focrt_msg_MotorCommands& MotorCommandsConverter::convert(const interfaces::MotorCommands& in,
                                                                std::int64_t dds_publish_time_ns) noexcept {
-  out_.seq = in.seq;
-  out_.source_seq = in.source_seq;
-  out_.source_sample_time_ns = in.source_sample_time_ns;
-  out_.publish_time_ns = in.publish_time_ns;
-  out_.dds_publish_time_ns = dds_publish_time_ns;
+  copy_command_stream_header(in, out_, dds_publish_time_ns);
   const std::uint32_t n = clamp_count(in.motor_count, buf_.size());
   for (std::uint32_t i = 0; i < n; ++i) {
     const auto& m = in.motors[i];
@@ -128,12 +149,7 @@ const focrt_msg_MotorCommands& MotorCommandsConverter::convert(const interfaces:
     o.id = m.id;
     o.mode = static_cast<std::uint8_t>(m.mode);
     o.limited = m.limited != 0;
-    o.position_rad = m.position_rad;
-    o.velocity_rad_s = m.velocity_rad_s;
-    o.feedforward_torque_Nm = m.feedforward_torque_Nm;
-    o.kp_scale = m.kp_scale;
-    o.kd_scale = m.kd_scale;
-    o.max_torque_Nm = m.max_torque_Nm;
+    copy_command_targets(m, o);
     o.q_current_A = m.q_current_A;
     o.d_current_A = m.d_current_A;
     o.watchdog_timeout_s = m.watchdog_timeout_s;
@@ -151,11 +167,7 @@ JointCommandsConverter::~JointCommandsConverter() = default;
 
 const focrt_msg_JointCommands& JointCommandsConverter::convert(const interfaces::JointCommands& in,
                                                                std::int64_t dds_publish_time_ns) noexcept {
-  out_.seq = in.seq;
-  out_.source_seq = in.source_seq;
-  out_.source_sample_time_ns = in.source_sample_time_ns;
-  out_.publish_time_ns = in.publish_time_ns;
-  out_.dds_publish_time_ns = dds_publish_time_ns;
+  copy_command_stream_header(in, out_, dds_publish_time_ns);
   const std::uint32_t n = clamp_count(in.joint_count, buf_.size());
   for (std::uint32_t i = 0; i < n; ++i) {
     const auto& j = in.joints[i];
@@ -163,12 +175,7 @@ const focrt_msg_JointCommands& JointCommandsConverter::convert(const interfaces:
     o.motor_id = j.motor_id;
     o.mode = static_cast<std::uint8_t>(j.mode);
     copy_bounded(o.joint_name, sizeof(o.joint_name), joint_name_for(joints_, j.motor_id));
-    o.position_rad = j.position_rad;
-    o.velocity_rad_s = j.velocity_rad_s;
-    o.feedforward_torque_Nm = j.feedforward_torque_Nm;
-    o.kp_scale = j.kp_scale;
-    o.kd_scale = j.kd_scale;
-    o.max_torque_Nm = j.max_torque_Nm;
+    copy_command_targets(j, o);
   }
   out_.joints._length = n;
   return out_;
