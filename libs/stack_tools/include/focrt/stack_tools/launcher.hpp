@@ -78,7 +78,7 @@ class ProcessGroup {
   std::vector<std::string> poll_ready();
   // Reverse start order: SIGTERM, wait up to `timeout` each, then SIGKILL. Returns the exits it saw.
   std::vector<Exit> stop_all(std::chrono::milliseconds timeout = std::chrono::milliseconds(3000));
-  // SIGTERM/SIGKILL one child by name (fault tests use kill(2) directly; this is for the launcher).
+  // Every child started, in start order (running or not).
   const std::vector<Child>& children() const { return children_; }
   pid_t pid_of(const std::string& name) const;
   bool any_running() const;
