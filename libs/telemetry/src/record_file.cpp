@@ -370,25 +370,30 @@ bool RecordWriter::write(const focrt_msg_MotorStates& s, std::int64_t recv_ns) {
   return ok_;
 }
 
+namespace {
+
+// The parts of an MC or JC row that come from the stream and from the entry's targets.
+template <class Stream>
+CommandRowHeader command_row_header(const Stream& s, std::int64_t recv_ns, std::uint32_t index) {
+  return {recv_ns, s.seq, s.source_seq, s.source_sample_time_ns, s.publish_time_ns, s.dds_publish_time_ns,
+          index};
+}
+
+template <class Entry>
+CommandTargets command_targets(const Entry& e) {
+  return {e.position_rad, e.velocity_rad_s, e.feedforward_torque_Nm, e.kp_scale, e.kd_scale, e.max_torque_Nm};
+}
+
+}  // namespace
+
 bool RecordWriter::write(const focrt_msg_MotorCommands& s, std::int64_t recv_ns) {
   for (std::uint32_t k = 0; k < s.motors._length; ++k) {
     const auto& m = s.motors._buffer[k];
-    const MotorCommandRow r{recv_ns,
-                            s.seq,
-                            s.source_seq,
-                            s.source_sample_time_ns,
-                            s.publish_time_ns,
-                            s.dds_publish_time_ns,
-                            k,
+    const MotorCommandRow r{{command_row_header(s, recv_ns, k)},
+                            {command_targets(m)},
                             m.id,
                             m.mode,
                             m.limited ? 1u : 0u,
-                            m.position_rad,
-                            m.velocity_rad_s,
-                            m.feedforward_torque_Nm,
-                            m.kp_scale,
-                            m.kd_scale,
-                            m.max_torque_Nm,
                             m.q_current_A,
                             m.d_current_A};
     if (!line(format_row(r))) return false;
@@ -399,22 +404,8 @@ bool RecordWriter::write(const focrt_msg_MotorCommands& s, std::int64_t recv_ns)
 bool RecordWriter::write(const focrt_msg_JointCommands& s, std::int64_t recv_ns) {
   for (std::uint32_t k = 0; k < s.joints._length; ++k) {
     const auto& j = s.joints._buffer[k];
-    const JointCommandRow r{recv_ns,
-                            s.seq,
-                            s.source_seq,
-                            s.source_sample_time_ns,
-                            s.publish_time_ns,
-                            s.dds_publish_time_ns,
-                            k,
-                            j.motor_id,
-                            j.joint_name,
-                            j.mode,
-                            j.position_rad,
-                            j.velocity_rad_s,
-                            j.feedforward_torque_Nm,
-                            j.kp_scale,
-                            j.kd_scale,
-                            j.max_torque_Nm};
+    const JointCommandRow r{
+        {command_row_header(s, recv_ns, k)}, {command_targets(j)}, j.motor_id, j.joint_name, j.mode};
     if (!line(format_row(r))) return false;
   }
   return ok_;

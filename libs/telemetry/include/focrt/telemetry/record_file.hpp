@@ -44,7 +44,8 @@ struct MotorStateRow {
   double board_temp_C = 0.0;
 };
 
-struct MotorCommandRow {
+// What MC and JC rows share: the stream header with the entry's index, and the entry's targets.
+struct CommandRowHeader {
   std::int64_t recv_ns = 0;
   std::uint64_t seq = 0;
   std::uint64_t source_seq = 0;
@@ -52,36 +53,29 @@ struct MotorCommandRow {
   std::int64_t publish_time_ns = 0;
   std::int64_t dds_publish_time_ns = 0;
   std::uint32_t index = 0;
-  std::uint32_t id = 0;
-  std::uint32_t mode = 0;
-  std::uint32_t limited = 0;
+};
+
+struct CommandTargets {
   double position_rad = 0.0;
   double velocity_rad_s = 0.0;
   double feedforward_torque_Nm = 0.0;
   double kp_scale = 0.0;
   double kd_scale = 0.0;
   double max_torque_Nm = 0.0;
+};
+
+struct MotorCommandRow : CommandRowHeader, CommandTargets {
+  std::uint32_t id = 0;
+  std::uint32_t mode = 0;
+  std::uint32_t limited = 0;
   double q_current_A = 0.0;
   double d_current_A = 0.0;
 };
 
-struct JointCommandRow {
-  std::int64_t recv_ns = 0;
-  std::uint64_t seq = 0;
-  std::uint64_t source_seq = 0;
-  std::int64_t source_sample_time_ns = 0;
-  std::int64_t publish_time_ns = 0;
-  std::int64_t dds_publish_time_ns = 0;
-  std::uint32_t index = 0;
+struct JointCommandRow : CommandRowHeader, CommandTargets {
   std::uint32_t motor_id = 0;
   std::string joint_name;
   std::uint32_t mode = 0;
-  double position_rad = 0.0;
-  double velocity_rad_s = 0.0;
-  double feedforward_torque_Nm = 0.0;
-  double kp_scale = 0.0;
-  double kd_scale = 0.0;
-  double max_torque_Nm = 0.0;
 };
 
 struct SupervisorStatusRow {
