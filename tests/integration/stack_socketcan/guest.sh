@@ -49,7 +49,7 @@ for i in 0 1 2 3; do
   focrt-fw-sim --can can$i --id $a --id $((a + 1)) --id $((a + 2)) $FW_SIM_ARGS \
     >/tmp/logs/fw-sim-can$i.log 2>&1 &
   sims="$sims $!"
-  # At nice 19 until the stack is up: RouDi must come up within the launcher's 5 s on the emulated CPUs.
+  # At nice 19 until RouDi is up: it must come up within the launcher's 5 s on the emulated CPUs.
   renice 19 -p $! >/dev/null
 done
 sleep 1
@@ -59,6 +59,11 @@ focrt launch /data/deployment.yaml --log-dir /tmp/logs --roudi-config /data/roud
 launcher=$!
 rc=0
 t=0
+# RouDi is up once the launcher starts its first process; the controllers then serve the supervisor's
+# configuration push (the launcher starts focrt-impedance only after the supervisor reported ready, i.e.
+# after the push) at normal priority.
+until grep -qs ' started focrt-' /tmp/logs/launch.stderr || ! kill -0 $launcher 2>/dev/null; do sleep 0.2; done
+for p in $sims; do renice 0 -p "$p" >/dev/null; done
 until grep -qs ' processes started' /tmp/logs/launch.stderr; do
   if ! kill -0 $launcher 2>/dev/null || [ $t -ge 120 ]; then
     log "focrt launch did not start the stack"
@@ -69,7 +74,6 @@ until grep -qs ' processes started' /tmp/logs/launch.stderr; do
   t=$((t + 1))
 done
 [ $rc = 0 ] && log "focrt launch started the stack after ${t} s"
-for p in $sims; do renice 0 -p "$p" >/dev/null; done
 # Where the emulated CPUs go (for the log): a snapshot a few seconds into the run.
 (sleep 8 && top -b -n 1 | head -20 >/tmp/logs/top.txt) &
 
