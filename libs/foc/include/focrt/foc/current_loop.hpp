@@ -102,42 +102,35 @@ class CurrentLoop {
     const T ff_q = omega_e_rad_s * (ff_ld_ * i_meas_A.d + ff_flux_);
     const T vmax = vmax_per_vbus_ * vbus_V;
     // A sum is finite only if every term is (an overflow merely takes the checked path).
+    // Both paths end in scalars and one result built from them, so the caller keeps it in registers.
+    T vd;
+    T vq;
+    T v_limit;
+    bool saturated;
     if (!back_calculation_ || !(vmax >= T(0)) || !std::isfinite(e_d + e_q + ff_d + ff_q + vmax)) {
-      return isr_update_checked(i_ref_A, i_meas_A, omega_e_rad_s, vbus_V);
+      update_checked(i_ref_A, i_meas_A, omega_e_rad_s, vbus_V);
+      vd = checked_out_.v_V.d;
+      vq = checked_out_.v_V.q;
+      v_limit = checked_out_.v_limit_V;
+      saturated = checked_out_.saturated;
+    } else {
+      bool sat_d = false;
+      bool sat_q = false;
+      vd = pi_d_.isr_update_back_calculation(e_d, ff_d, -vmax, vmax, sat_d);
+      const T room = vmax * vmax - vd * vd;
+      const T vq_max = std::sqrt(room > T(0) ? room : T(0));
+      vq = pi_q_.isr_update_back_calculation(e_q, ff_q, -vq_max, vq_max, sat_q);
+      v_limit = vmax;
+      saturated = sat_d || sat_q;
     }
-    CurrentLoopOutput<T> out;
-    out.v_limit_V = vmax;
-    bool sat_d = false;
-    bool sat_q = false;
-    const T vd = pi_d_.isr_update_back_calculation(e_d, ff_d, -vmax, vmax, sat_d);
-    const T room = vmax * vmax - vd * vd;
-    const T vq_max = std::sqrt(room > T(0) ? room : T(0));
-    const T vq = pi_q_.isr_update_back_calculation(e_q, ff_q, -vq_max, vq_max, sat_q);
-    out.v_V = {vd, vq};
-    out.saturated = sat_d || sat_q;
-    return out;
+    return CurrentLoopOutput<T>{{vd, vq}, saturated, v_limit};
   }
 
   // RT: the same step for any input: a NaN or infinite bus counts as 0 V, a non-finite speed drops the
   // feed-forward, and each PI guards its own error and feed-forward (pi.hpp); every anti-windup mode.
-  [[gnu::noinline]] CurrentLoopOutput<T> isr_update_checked(Dq<T> i_ref_A, Dq<T> i_meas_A, T omega_e_rad_s,
-                                                            T vbus_V) {
-    CurrentLoopOutput<T> out;
-    const T vbus = std::isfinite(vbus_V) ? std::max(vbus_V, T(0)) : T(0);
-    const T vmax = vmax_per_vbus_ * vbus;
-    out.v_limit_V = vmax;
-    T ff_d = T(0);
-    T ff_q = T(0);
-    if (std::isfinite(omega_e_rad_s)) {
-      ff_d = -omega_e_rad_s * (ff_lq_ * i_meas_A.q);
-      ff_q = omega_e_rad_s * (ff_ld_ * i_meas_A.d + ff_flux_);
-    }
-    const T vd = pi_d_.isr_update(i_ref_A.d - i_meas_A.d, ff_d, -vmax, vmax);
-    const T vq_max = std::sqrt(std::max(vmax * vmax - vd * vd, T(0)));
-    const T vq = pi_q_.isr_update(i_ref_A.q - i_meas_A.q, ff_q, -vq_max, vq_max);
-    out.v_V = {vd, vq};
-    out.saturated = pi_d_.saturated() || pi_q_.saturated();
-    return out;
+  CurrentLoopOutput<T> isr_update_checked(Dq<T> i_ref_A, Dq<T> i_meas_A, T omega_e_rad_s, T vbus_V) {
+    update_checked(i_ref_A, i_meas_A, omega_e_rad_s, vbus_V);
+    return checked_out_;
   }
 
   void reset() {
@@ -156,6 +149,24 @@ class CurrentLoop {
   [[nodiscard]] const Pi<T>& pi_q() const { return pi_q_; }
 
  private:
+  // The checked step, its result left in checked_out_.
+  [[gnu::noinline]] void update_checked(Dq<T> i_ref_A, Dq<T> i_meas_A, T omega_e_rad_s, T vbus_V) {
+    const T vbus = std::isfinite(vbus_V) ? std::max(vbus_V, T(0)) : T(0);
+    const T vmax = vmax_per_vbus_ * vbus;
+    checked_out_.v_limit_V = vmax;
+    T ff_d = T(0);
+    T ff_q = T(0);
+    if (std::isfinite(omega_e_rad_s)) {
+      ff_d = -omega_e_rad_s * (ff_lq_ * i_meas_A.q);
+      ff_q = omega_e_rad_s * (ff_ld_ * i_meas_A.d + ff_flux_);
+    }
+    const T vd = pi_d_.isr_update(i_ref_A.d - i_meas_A.d, ff_d, -vmax, vmax);
+    const T vq_max = std::sqrt(std::max(vmax * vmax - vd * vd, T(0)));
+    const T vq = pi_q_.isr_update(i_ref_A.q - i_meas_A.q, ff_q, -vq_max, vq_max);
+    checked_out_.v_V = {vd, vq};
+    checked_out_.saturated = pi_d_.saturated() || pi_q_.saturated();
+  }
+
   PiConfig<T> axis_config(T kp, T ki) const {
     PiConfig<T> c;
     c.kp = kp;
@@ -177,6 +188,7 @@ class CurrentLoop {
   T ff_lq_{};
   T ff_flux_{};
   bool back_calculation_ = true;
+  CurrentLoopOutput<T> checked_out_{};  // update_checked()'s result
 };
 
 }  // namespace focrt::foc

@@ -152,8 +152,12 @@ template <typename T, class M, class D>
     const FocStepConfig<T, M, D>& cfg) {
   FocStepOutput<T, M> out;
   out.i_meas_A = i_meas_A;
-  out.loop = loop.isr_update(i_ref_A, i_meas_A, angle.omega_rad_s, vbus_V);
-  const FocOutput<T, M> o = isr_foc_output(out.loop.v_V, angle, vbus_V, loop.config().ts_s, cfg);
+  const CurrentLoopOutput<T> l = loop.isr_update(i_ref_A, i_meas_A, angle.omega_rad_s, vbus_V);
+  // Field by field: a whole-struct copy (it has a bool among floats) would go through memory.
+  out.loop.v_V = l.v_V;
+  out.loop.saturated = l.saturated;
+  out.loop.v_limit_V = l.v_limit_V;
+  const FocOutput<T, M> o = isr_foc_output(l.v_V, angle, vbus_V, loop.config().ts_s, cfg);
   out.v_alpha_beta_V = o.v_alpha_beta_V;
   out.pwm = o.pwm;
   return out;
