@@ -164,6 +164,13 @@ std::string columns_line(const Table<Row>& t) {
   return s;
 }
 
+// ",text" with ',' as ';' and line breaks as ' '. Not inlined: inlined into format_row for a row without
+// text columns, GCC 12 at -O3 warns about the never-taken text branch (-Wmaybe-uninitialized).
+[[gnu::noinline]] void append_text(std::string& s, const std::string& text) {
+  s += ',';
+  for (const char ch : text) s += ch == ',' ? ';' : (ch == '\n' || ch == '\r') ? ' ' : ch;
+}
+
 // One CSV line: the tag, then every column of the row. Integers in decimal, doubles with 17 significant
 // digits (they read back bit-exact), text with ',' as ';' and line breaks as ' '.
 template <class Row>
@@ -178,8 +185,7 @@ std::string format_row(const Row& r) {
           const auto& v = r.*member;
           using V = std::decay_t<decltype(v)>;
           if constexpr (std::is_same_v<V, std::string>) {
-            s += ',';
-            for (const char ch : v) s += ch == ',' ? ';' : (ch == '\n' || ch == '\r') ? ' ' : ch;
+            append_text(s, v);
             return;
           } else if constexpr (std::is_same_v<V, double>) {
             std::snprintf(b, sizeof b, ",%.17g", v);
