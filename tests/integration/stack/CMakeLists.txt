@@ -2,10 +2,8 @@
 if(TARGET focrt-motor-sim AND TARGET focrt-can-transport)
   focrt_add_gtest(NAME test_stack LABEL integration RUN_SERIAL TIMEOUT 120 SOURCES stack_test.cpp
                   LIBS focrt::stack_tools focrt::ipc focrt::can focrt::test_support)
-  target_include_directories(test_stack SYSTEM PRIVATE $<TARGET_PROPERTY:focrt_protocol,INTERFACE_INCLUDE_DIRECTORIES>
-                             ${PROJECT_SOURCE_DIR}/libs/sim/include)
-  target_link_libraries(test_stack PRIVATE focrt::can_transport_ports focrt::supervisor_ports
-                        focrt::motor_sim_ports)
+  target_link_libraries(test_stack PRIVATE focrt::protocol focrt::sim focrt::can_transport_ports
+                        focrt::supervisor_ports focrt::motor_sim_ports)
   target_compile_definitions(test_stack PRIVATE FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                              FOCRT_CLI="$<TARGET_FILE:focrt>" FOCRT_APPS_DIR="${PROJECT_BINARY_DIR}/apps"
                              FOCRT_IPC_PEER="$<TARGET_FILE:focrt_ipc_peer>")

@@ -26,8 +26,7 @@ if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-
   focrt_add_gtest(NAME test_joint_units_stack LABEL integration RUN_SERIAL TIMEOUT 90
     SOURCES joint_units_stack_test.cpp
     LIBS focrt::stack_tools focrt::ipc focrt::telemetry focrt::motor focrt::test_support)
-  target_include_directories(test_joint_units_stack SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/libs/sim/include)
-  target_link_libraries(test_joint_units_stack PRIVATE focrt::supervisor_ports focrt::motor_sim_ports)
+  target_link_libraries(test_joint_units_stack PRIVATE focrt::sim focrt::supervisor_ports focrt::motor_sim_ports)
   target_compile_definitions(test_joint_units_stack PRIVATE
     FOCRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     FOCRT_CLI="$<TARGET_FILE:focrt>"
