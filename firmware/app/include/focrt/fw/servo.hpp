@@ -471,22 +471,8 @@ class Servo {
   }
 
   H& hal_;
-  ServoConfig<T> config_{};
-  DoubleBuffer<DerivedParams<T>> derived_buf_{};
-  DoubleBuffer<ServoCommand<T>> cmd_buf_{};
-  DoubleBuffer<PollOutput> poll_buf_{};
-  Published<ServoStatus<T>> status_buf_{};
-  // The ISR's state that is also status lives in the published value itself: no copy per step.
-  ServoStatus<T>& s_ = status_buf_.isr_value();
-
-  // Main-loop state.
-  foc::ThermalModel<T> thermal_{};
-  bool thermal_seeded_ = false;
-  T thermal_acc_s_ = T(0);
-  control::PeakCurrentLimiter<T> peak_{};
-  control::PeakCurrentConfig<T> peak_cfg_{};
-
-  // ISR state.
+  // ISR state, first: the FPU's loads and stores reach 1020 bytes from the object's address, so the ISR
+  // addresses these members without an extra add (the configuration and the buffers come after).
   struct Geometry {  // what the electrical angle is computed from
     int pole_pairs = 0;
     bool invert = false;
@@ -515,6 +501,21 @@ class Servo {
   T electrical_turns_ = T(0);  // electrical angle in turns, from the last good encoder sample
   foc::Dq<T> last_loop_v_{};   // the current loop's voltage and limit last period (field weakening)
   T last_v_limit_V_ = T(1);
+
+  ServoConfig<T> config_{};
+  DoubleBuffer<DerivedParams<T>> derived_buf_{};
+  DoubleBuffer<ServoCommand<T>> cmd_buf_{};
+  DoubleBuffer<PollOutput> poll_buf_{};
+  Published<ServoStatus<T>> status_buf_{};
+  // The ISR's state that is also status lives in the published value itself: no copy per step.
+  ServoStatus<T>& s_ = status_buf_.isr_value();
+
+  // Main-loop state.
+  foc::ThermalModel<T> thermal_{};
+  bool thermal_seeded_ = false;
+  T thermal_acc_s_ = T(0);
+  control::PeakCurrentLimiter<T> peak_{};
+  control::PeakCurrentConfig<T> peak_cfg_{};
 };
 
 }  // namespace focrt::fw
