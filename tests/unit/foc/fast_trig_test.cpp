@@ -59,12 +59,6 @@ TYPED_TEST(FastTrigTest, Atan2AxesAndOrigin) {
   EXPECT_NEAR(fast_atan2(T(0), T(1)), T(0), T(2e-5));
 }
 
-}  // namespace
-}  // namespace focrt::foc
-
-namespace focrt::foc {
-namespace {
-
 // fast_sin_cos_turns: the header's bound, 1e-6, for |turns| <= 1e4 (the sweep steps 0.01 turn plus an
 // irrational offset, so every quadrant and both signs are met), and one turn finely.
 TYPED_TEST(FastTrigTest, SinCosOfTurnsWithinStatedBound) {

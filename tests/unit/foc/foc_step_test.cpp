@@ -42,12 +42,6 @@ TYPED_TEST(FocStepTest, DutiesApplyLoopVoltageAtDelayCompensatedAngle) {
   EXPECT_NEAR(s.beta, vd * std::sin(th) + vq * std::cos(th), 1e-3);
 }
 
-}  // namespace
-}  // namespace focrt::foc
-
-namespace focrt::foc {
-namespace {
-
 // The current loop's voltage limit (Vbus/sqrt(3)) lies inside the hexagon, so whatever the loop asks for,
 // SVPWM never has to clamp and the duties stay in [0, 1].
 TYPED_TEST(FocStepTest, LoopLimitKeepsSvpwmUnsaturatedForAnyInput) {
@@ -89,12 +83,6 @@ TYPED_TEST(FocStepTest, FastAndLibmTrigGiveTheSameDutiesWithinTrigError) {
     EXPECT_NEAR(a.pwm.duty.c, b.pwm.duty.c, 1e-4);
   }
 }
-
-}  // namespace
-}  // namespace focrt::foc
-
-namespace focrt::foc {
-namespace {
 
 // The advance by rotation: within |d|^5/120 of sin/cos of the advanced angle, for advances up to 0.5 rad.
 TYPED_TEST(FocStepTest, RotateDelayMatchesTheAdvancedAngleWithinItsSeriesBound) {

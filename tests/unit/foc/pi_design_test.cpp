@@ -172,12 +172,6 @@ TYPED_TEST(PiDesignTest, SpeedGainsCrossOverAtDesignFrequency) {
   EXPECT_NEAR(double(g->ki / g->kp), 2.0 * test::kPiD * f / 4.0, 1e-3);
 }
 
-}  // namespace
-}  // namespace focrt::foc
-
-namespace focrt::foc {
-namespace {
-
 // Time at which a first-order response, simulated here with a fine explicit Euler step, first reaches
 // 1 - 1/e of its final value: that is the system's time constant.
 template <typename Derivative>

@@ -308,12 +308,6 @@ TYPED_TEST(SvpwmTest, SixStep180KeepsVoltageVectorWithin30DegreesOfQ) {
   }
 }
 
-}  // namespace
-}  // namespace focrt::foc
-
-namespace focrt::foc {
-namespace {
-
 // svpwm_duties (the duties-only modulator the firmware's FOC step uses) against svpwm_min_max, which
 // derives the same modulation with sector and on-times, and against the phase voltages it must produce.
 TYPED_TEST(SvpwmTest, DutiesOnlyModulatorEqualsMinMaxInsideTheHexagon) {
