@@ -57,10 +57,25 @@ class TrajectoryLimiter {
     c_.inv_dt = T(1) / dt_s;
     c_.a_finite = std::isfinite(c_.a_max);
     c_.unlimited = !c_.a_finite && !std::isfinite(c_.v_max);
+    // With these limits a setpoint at rest on a target at rest stays locked on (the lock test below holds
+    // for zero error and zero relative velocity; NaN or negative limits never lock).
+    c_.rest_locks = !c_.unlimited && c_.v_max >= T(0) && c_.a_step >= T(0) && !std::isnan(c_.capture) &&
+                    std::isfinite(c_.inv_dt);
   }
 
   // RT: one step with the limits last given to set_limits().
   const TrajectorySetpoint<T>& isr_update(T target_position_rev, T target_velocity_rev_s) {
+    // At rest on a target at rest (a zero difference also rules out an infinite target): the locked-on
+    // step below would give exactly this, so its tests are skipped.
+    if (target_position_rev - sp_.position_rev == T(0) && target_velocity_rev_s == T(0) &&
+        sp_.velocity_rev_s == T(0) && c_.rest_locks) {
+      sp_.position_rev = target_position_rev;
+      pos_.set(target_position_rev);
+      sp_.velocity_rev_s = target_velocity_rev_s;
+      sp_.acceleration_rev_s2 = T(0);
+      sp_.complete = true;
+      return sp_;
+    }
     const T dt_s = c_.dt;
     const T a_max = c_.a_max;
     const T v_max = c_.v_max;
@@ -147,6 +162,7 @@ class TrajectoryLimiter {
     T inv_dt = T(0);
     bool a_finite = false;
     bool unlimited = false;
+    bool rest_locks = false;
   };
 
   TrajectorySetpoint<T> sp_{};
