@@ -4,6 +4,7 @@ focrt_add_gtest(NAME test_telemetry_convert LABEL unit
 focrt_add_gtest(NAME test_telemetry_record_file LABEL unit
   SOURCES record_file_test.cpp
   LIBS focrt::telemetry)
+target_compile_definitions(test_telemetry_record_file PRIVATE FOCRT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 focrt_add_gtest(NAME test_telemetry_qos LABEL unit TIMEOUT 60
   SOURCES qos_test.cpp
   LIBS focrt::telemetry)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -309,4 +310,33 @@ TEST(RecordFile, ColumnsLinesNameTheFieldsOfEveryDataLine) {
   EXPECT_EQ(value("LS", "process"), "focrt-supervisor");
   EXPECT_EQ(value("LS", "deadline_misses"), "4");
   EXPECT_EQ(value("LS", "cycle_p99_ns"), "12345");
+}
+
+// The layout against its specification, docs/telemetry.md's table of tags and fields: each #columns line
+// names recv_ns and then exactly the fields the table lists for that tag, in that order.
+TEST(RecordFile, ColumnsAreTheDocumentedFields) {
+  std::ifstream doc(std::string(FOCRT_DOCS_DIR) + "/telemetry.md");
+  ASSERT_TRUE(doc) << "docs/telemetry.md is missing";
+  std::map<std::string, std::string> documented;  // tag -> "recv_ns f1 f2 ..."
+  for (std::string line; std::getline(doc, line);) {
+    if (line.rfind("| `", 0) != 0 || line.size() < 7 || line[5] != '`' || !std::isupper(line[3])) continue;
+    const std::string tag = line.substr(3, 2);
+    const std::size_t last = line.rfind(" |");
+    const std::size_t before = line.rfind("| ", last - 1);
+    if (last == std::string::npos || before == std::string::npos) continue;
+    documented[tag] = "recv_ns " + line.substr(before + 2, last - before - 2);
+  }
+  TempFile f("documented");
+  { ASSERT_TRUE(ft::RecordWriter::open(f.path, ft::RecordHeader{}).has_value()); }
+  std::ifstream in(f.path);
+  std::size_t tags = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#columns ", 0) != 0) continue;
+    const std::string tag = line.substr(9, 2);
+    ASSERT_EQ(documented.count(tag), 1u) << tag << " is not in docs/telemetry.md's table";
+    EXPECT_EQ(line.substr(12), documented[tag]) << tag;
+    ++tags;
+  }
+  EXPECT_EQ(tags, 6u);
+  EXPECT_EQ(documented.size(), 6u);
 }
