@@ -212,7 +212,17 @@ class Servo {
     field_weakening_.configure(d.field_weakening);
     pll_.configure(d.encoder_cpr, d.encoder_pll_filter_Hz, d.ts_s);
     target_step_rev_ = target_velocity_rev_s_ * d.ts_s;
+    advance_target_ = target_position_finite_ && target_step_rev_ != T(0);
     traj_.set_limits(limits_, d.ts_s);
+    set_law_gains(cmd_buf_.isr_current(), d);
+  }
+
+  // The position law's gains with the command's scales (position mode) and the damping-only ones (zero
+  // velocity, timeout: kp_scale 0, kd_scale 1, no integral), per command and configuration, not per step.
+  void set_law_gains(const ServoCommand<T>& cmd, const DerivedParams<T>& d) {
+    position_gains_ = control::PositionLaw<T>::scaled(d.position_gains, cmd.kp_scale, cmd.kd_scale);
+    damping_gains_ = control::PositionLaw<T>::scaled(d.position_gains, T(0), T(1));
+    damping_gains_.ki_Nm_rev_s = T(0);
   }
 
   void push_poll_output() {
@@ -295,6 +305,7 @@ class Servo {
     // The command's torque bound as position_torque() applies it (NaN: none beyond the current limit's).
     command_max_torque_Nm_ =
         std::isnan(cmd.max_torque_Nm) ? std::numeric_limits<T>::infinity() : std::fabs(cmd.max_torque_Nm);
+    set_law_gains(cmd, d);
     if (cmd.mode == Mode::kStopped) {
       s_.mode = Mode::kStopped;
       s_.fault = Fault::kNone;
@@ -340,6 +351,7 @@ class Servo {
       target_position_finite_ = std::isfinite(cmd.position_rev);
       target_velocity_rev_s_ = std::isfinite(cmd.velocity_rev_s) ? cmd.velocity_rev_s : T(0);
       target_step_rev_ = target_velocity_rev_s_ * d.ts_s;
+      advance_target_ = target_position_finite_ && target_step_rev_ != T(0);
       limits_.max_velocity_rev_s =
           std::isnan(cmd.velocity_limit_rev_s) ? d.default_velocity_limit_rev_s : cmd.velocity_limit_rev_s;
       limits_.max_acceleration_rev_s2 =
@@ -356,26 +368,22 @@ class Servo {
     in.position_rev = s_.position_rev;
     in.velocity_rev_s = s_.velocity_rev_s;
     const T current_torque_limit = s_.current_limit_A * d.kt_Nm_A;
-    control::PositionGains<T> g = d.position_gains;
+    const control::PositionGains<T>* g = &position_gains_;
     if (s_.mode == Mode::kPosition) {
       // Adding 0 would leave the sum as it is (its carry is 0 from the command's set()).
-      if (target_position_finite_ && target_step_rev_ != T(0)) target_position_.add(target_step_rev_);
+      if (advance_target_) target_position_.add(target_step_rev_);
       const auto& sp = traj_.isr_update(target_position_.sum, target_velocity_rev_s_);
       in.position_cmd_rev = sp.position_rev;
       in.velocity_cmd_rev_s = sp.velocity_rev_s;
       in.feedforward_Nm = cmd.feedforward_Nm;
-      in.kp_scale = cmd.kp_scale;
-      in.kd_scale = cmd.kd_scale;
       in.max_torque_Nm = control::min_of(command_max_torque_Nm_, current_torque_limit);
     } else {
       in.position_cmd_rev = s_.position_rev;
       in.velocity_cmd_rev_s = T(0);
-      in.kp_scale = T(0);
-      in.kd_scale = T(1);
-      g.ki_Nm_rev_s = T(0);
+      g = &damping_gains_;
       in.max_torque_Nm = current_torque_limit;
     }
-    const auto out = law_.isr_update(g, in, d.ts_s);
+    const auto out = law_.isr_update_scaled(*g, in, d.ts_s);
     T torque = out.torque_Nm;
     if (out.limited) s_.limit = Limit::kMaxTorque;
     // Past the velocity limit, no torque in the direction of motion (braking is still allowed).
@@ -487,6 +495,8 @@ class Servo {
   control::TrajectoryLimiter<T> traj_{};
   control::TrajectoryLimits<T> limits_{};
   control::PositionLaw<T> law_{};
+  control::PositionGains<T> position_gains_{};  // set_law_gains()
+  control::PositionGains<T> damping_gains_{};
   bool pll_started_ = false;
   Gates gates_ = Gates::kOff;
   std::uint32_t last_command_isr_ = 0;
@@ -496,7 +506,8 @@ class Servo {
   control::CompensatedSum<T> target_position_{};  // advances at the commanded velocity
   bool target_position_finite_ = false;
   T target_velocity_rev_s_ = T(0);
-  T target_step_rev_ = T(0);  // the target's advance per period: target_velocity_rev_s_ * ts
+  T target_step_rev_ = T(0);     // the target's advance per period: target_velocity_rev_s_ * ts
+  bool advance_target_ = false;  // a finite target with a step other than 0
   T command_max_torque_Nm_ = std::numeric_limits<T>::infinity();
   T electrical_turns_ = T(0);  // electrical angle in turns, from the last good encoder sample
   foc::Dq<T> last_loop_v_{};   // the current loop's voltage and limit last period (field weakening)

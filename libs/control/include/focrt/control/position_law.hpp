@@ -46,13 +46,27 @@ class PositionLaw {
   void reset() { integral_Nm_ = T(0); }
   T integral_Nm() const { return integral_Nm_; }
 
+  // The gains with a command's scales applied (kp·kp_scale, kd·kd_scale), for isr_update_scaled().
+  static PositionGains<T> scaled(const PositionGains<T>& g, T kp_scale, T kd_scale) {
+    PositionGains<T> s = g;
+    s.kp_Nm_rev = g.kp_Nm_rev * kp_scale;
+    s.kd_Nm_s_rev = g.kd_Nm_s_rev * kd_scale;
+    return s;
+  }
+
   // RT: one step of dt seconds.
   PositionOutput<T> isr_update(const PositionGains<T>& g, const PositionInput<T>& in, T dt_s) {
+    return isr_update_scaled(scaled(g, in.kp_scale, in.kd_scale), in, dt_s);
+  }
+
+  // RT: the same step with gains from scaled() (a caller that keeps them per command); in.kp_scale and
+  // in.kd_scale are not read.
+  PositionOutput<T> isr_update_scaled(const PositionGains<T>& g, const PositionInput<T>& in, T dt_s) {
     PositionOutput<T> out;
     const T pos_err = in.position_cmd_rev - in.position_rev;
     const T vel_err = in.velocity_cmd_rev_s - in.velocity_rev_s;
-    out.p_term_Nm = g.kp_Nm_rev * in.kp_scale * pos_err;
-    out.d_term_Nm = g.kd_Nm_s_rev * in.kd_scale * vel_err;
+    out.p_term_Nm = g.kp_Nm_rev * pos_err;
+    out.d_term_Nm = g.kd_Nm_s_rev * vel_err;
     if (g.ki_Nm_rev_s != T(0)) {
       integral_Nm_ += g.ki_Nm_rev_s * pos_err * dt_s;
       integral_Nm_ = max_of(-g.ilimit_Nm, min_of(g.ilimit_Nm, integral_Nm_));
