@@ -7,6 +7,9 @@
 //  - Published<X>: the ISR publishes a value; the main loop copies it and retries if an ISR ran meanwhile
 //    (sequence counter).
 // Neither is safe for two threads on two cores; the SIL runs the ISR and the main loop on one thread.
+// The ISR's side orders its accesses for the compiler only (relaxed loads and stores between signal
+// fences): on one core an interrupted main loop observes its own and the ISR's accesses in program order
+// and cannot run again before the ISR returns, so no barrier instruction (DMB) is needed there.
 #pragma once
 
 #include <cstdint>
@@ -27,9 +30,11 @@ class DoubleBuffer {
 
   // RT: swap in a pending value; true if one arrived this period.
   bool isr_swap() {
-    if (!__atomic_load_n(&pending_, __ATOMIC_ACQUIRE)) return false;
+    if (!__atomic_load_n(&pending_, __ATOMIC_RELAXED)) return false;
+    __atomic_signal_fence(__ATOMIC_SEQ_CST);
     std::swap(current_, next_);
-    __atomic_store_n(&pending_, false, __ATOMIC_RELEASE);
+    __atomic_signal_fence(__ATOMIC_SEQ_CST);
+    __atomic_store_n(&pending_, false, __ATOMIC_RELAXED);
     return true;
   }
   // RT: the value in use.
@@ -48,13 +53,13 @@ class Published {
  public:
   // RT: fill the value in place between isr_begin() and isr_end() (no copy in the ISR).
   X& isr_begin() {
-    __atomic_store_n(&seq_, seq_ + 1, __ATOMIC_RELEASE);
+    __atomic_store_n(&seq_, seq_ + 1, __ATOMIC_RELAXED);
     __atomic_signal_fence(__ATOMIC_SEQ_CST);
     return value_;
   }
   void isr_end() {
     __atomic_signal_fence(__ATOMIC_SEQ_CST);
-    __atomic_store_n(&seq_, seq_ + 1, __ATOMIC_RELEASE);
+    __atomic_store_n(&seq_, seq_ + 1, __ATOMIC_RELAXED);
   }
   // RT: the value itself, for an ISR that keeps its state in it (update only between begin and end).
   X& isr_value() { return value_; }
