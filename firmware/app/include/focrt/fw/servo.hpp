@@ -142,11 +142,8 @@ class Servo {
     const T derate = control::min_of(po.model_derate, measured_derate);
     s_.current_limit_A = po.current_limit_A * derate;
     s_.limit = derate < T(1) ? Limit::kMotorTemperature : Limit::kNone;
-    s_.i_d_ref_A = T(0);
-    s_.i_q_ref_A = T(0);
-    s_.v_d_V = T(0);
-    s_.v_q_V = T(0);
-    s_.torque_cmd_Nm = T(0);
+    // Each mode sets the references, voltages and torque it does not drive to 0, and the driving path
+    // (position_torque, run_current, output) the others.
 
     const ServoCommand<T>& cmd = cmd_buf_.isr_current();
     T id_cmd = T(0);
@@ -155,9 +152,11 @@ class Servo {
     switch (s_.mode) {
       case Mode::kStopped:
       case Mode::kFault:
+        clear_drive_status();
         gates_off();
         break;
       case Mode::kBrake:
+        clear_drive_status();
         gates_ = Gates::kBrake;
         hal_.isr_set_gates(Gates::kBrake);
         break;
@@ -169,18 +168,23 @@ class Servo {
           v = {v.d * vmax / mag, v.q * vmax / mag};
           s_.limit = Limit::kVoltage;
         }
+        s_.i_d_ref_A = T(0);
+        s_.i_q_ref_A = T(0);
+        s_.torque_cmd_Nm = T(0);
         output(v, foc::isr_foc_output(v, angle_, s_.vbus_V, d.ts_s, d.foc_step), d);
         break;
       }
       case Mode::kCurrent:
         id_cmd = cmd.i_d_A;
         iq_cmd = cmd.i_q_A;
+        s_.torque_cmd_Nm = T(0);
         drive_current = true;
         break;
       case Mode::kPosition:
       case Mode::kZeroVelocity:
       case Mode::kPositionTimeout:
         if (s_.mode == Mode::kPositionTimeout && timeout_freewheel_) {
+          clear_drive_status();
           gates_off();
           break;
         }
@@ -188,6 +192,7 @@ class Servo {
         drive_current = true;
         break;
       default:  // a mode the servo does not implement is never entered (handle_command ignores it)
+        clear_drive_status();
         break;
     }
     if (drive_current) run_current(id_cmd, iq_cmd, i_meas, d);
@@ -444,6 +449,15 @@ class Servo {
   static bool timing_off_by_more_than_a_tenth(const IsrTiming& t) {
     const std::uint32_t tol = t.cycles_per_period / 10;
     return t.cycles_since_last + tol - t.cycles_per_period > 2 * tol;
+  }
+
+  // RT: no current references, voltages or torque command this period (a mode that does not drive).
+  void clear_drive_status() {
+    s_.i_d_ref_A = T(0);
+    s_.i_q_ref_A = T(0);
+    s_.v_d_V = T(0);
+    s_.v_q_V = T(0);
+    s_.torque_cmd_Nm = T(0);
   }
 
   void gates_off() {
