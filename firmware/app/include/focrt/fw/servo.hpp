@@ -419,10 +419,19 @@ class Servo {
     } else {
       s_.id_field_weakening_A = T(0);
     }
-    T id_ref = control::clamp_to(id, -lim, lim);
+    // Clamped to the current circle, the limit flagged when a clamp changes a value; a value inside its
+    // bounds (the common case) is left as it is with one test.
+    T id_ref = id;
+    if (!(std::fabs(id) <= lim)) {
+      id_ref = control::clamp_to(id, -lim, lim);
+      if (id_ref != id) s_.limit = Limit::kCurrent;
+    }
     const T iq_lim = foc::current_circle_q_limit_A(lim, id_ref);
-    T iq_ref = control::clamp_to(iq_cmd, -iq_lim, iq_lim);
-    if (iq_ref != iq_cmd || id_ref != id) s_.limit = Limit::kCurrent;
+    T iq_ref = iq_cmd;
+    if (!(std::fabs(iq_cmd) <= iq_lim)) {
+      iq_ref = control::clamp_to(iq_cmd, -iq_lim, iq_lim);
+      if (iq_ref != iq_cmd) s_.limit = Limit::kCurrent;
+    }
     // Both are within ±lim unless NaN, so their sum is NaN exactly when one of them is.
     if (std::isnan(id_ref + iq_ref)) id_ref = iq_ref = T(0);
     s_.i_d_ref_A = id_ref;
