@@ -116,10 +116,10 @@ class CurrentLoop {
     } else {
       bool sat_d = false;
       bool sat_q = false;
-      vd = pi_d_.isr_update_back_calculation(e_d, ff_d, -vmax, vmax, sat_d);
+      vd = pi_d_.isr_update_back_calculation(e_d, ff_d, vmax, sat_d);
       const T room = vmax * vmax - vd * vd;
       const T vq_max = std::sqrt(room > T(0) ? room : T(0));
-      vq = pi_q_.isr_update_back_calculation(e_q, ff_q, -vq_max, vq_max, sat_q);
+      vq = pi_q_.isr_update_back_calculation(e_q, ff_q, vq_max, sat_q);
       v_limit = vmax;
       saturated = sat_d || sat_q;
     }

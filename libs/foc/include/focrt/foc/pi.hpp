@@ -94,16 +94,23 @@ class Pi {
     return output;
   }
 
-  // RT: one back-calculation sample with this step's limits, for a caller that has already checked that
-  // the error and the feed-forward are finite and lo <= hi: the arithmetic of isr_update() with
-  // AntiWindup::kBackCalculation, without its guards and mode switch (the current loop's common path).
-  // It updates the integrator and sets `saturated` (output != unclamped) only: saturated(), output() and
-  // unclamped_output() stay those of the last isr_update(), and the stored limits are left as they are.
-  T isr_update_back_calculation(T error, T feed_forward, T lo, T hi, bool& saturated) {
+  // RT: one back-calculation sample with this step's symmetric limit, output in [-limit, limit], for a
+  // caller that has already checked that the error and the feed-forward are finite and limit >= 0: the
+  // arithmetic of isr_update() with AntiWindup::kBackCalculation, without its guards and mode switch (the
+  // current loop's common path). Inside the limit (one test) the back-calculation term is 0 and the
+  // integrator is the sum itself. It updates the integrator and sets `saturated` (output != unclamped)
+  // only: saturated(), output() and unclamped_output() stay those of the last isr_update(), and the stored
+  // limits are left as they are.
+  T isr_update_back_calculation(T error, T feed_forward, T limit, bool& saturated) {
     const T p_term = config_.kp * error;
     const T integrator = integrator_ + ki_ts_ * error;
     const T unclamped = p_term + integrator + feed_forward;
-    const T output = unclamped < lo ? lo : (hi < unclamped ? hi : unclamped);
+    if (std::fabs(unclamped) <= limit) {
+      integrator_ = integrator;
+      saturated = false;
+      return unclamped;
+    }
+    const T output = unclamped < -limit ? -limit : (limit < unclamped ? limit : unclamped);
     integrator_ = integrator + kaw_ts_ * (output - unclamped);
     saturated = output != unclamped;
     return output;
