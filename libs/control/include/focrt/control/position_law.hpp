@@ -76,6 +76,8 @@ class PositionLaw {
     out.i_term_Nm = integral_Nm_;
     const T raw = out.p_term_Nm + out.d_term_Nm + out.i_term_Nm + in.feedforward_Nm;
     const T lim = std::fabs(in.max_torque_Nm);
+    out.torque_Nm = raw;
+    if (std::fabs(raw) <= lim) return out;  // the common case: inside the bound, one test
     out.torque_Nm = max_of(-lim, min_of(lim, raw));
     out.limited = out.torque_Nm != raw;
     if (std::isnan(raw)) {

@@ -79,7 +79,9 @@ class TrajectoryLimiter {
     const T dt_s = c_.dt;
     const T a_max = c_.a_max;
     const T v_max = c_.v_max;
-    const T v_target = max_of(-v_max, min_of(v_max, target_velocity_rev_s));
+    const T v_target = std::fabs(target_velocity_rev_s) <= v_max
+                           ? target_velocity_rev_s
+                           : max_of(-v_max, min_of(v_max, target_velocity_rev_s));
     const T v_prev = sp_.velocity_rev_s;
 
     if (std::isnan(target_position_rev)) {
