@@ -45,14 +45,16 @@ class EncoderPll {
     const T err = wrap_half(meas - frac_rev_);
     frac_rev_ += kp_dt_ * err;
     velocity_rev_s_ += ki_dt_ * err;
-    // Keep the fraction in [0, 1) and count whole turns.
-    while (frac_rev_ >= T(1)) {
-      frac_rev_ -= T(1);
-      ++turns_;
-    }
-    while (frac_rev_ < T(0)) {
-      frac_rev_ += T(1);
-      --turns_;
+    // Keep the fraction in [0, 1) and count whole turns (the loops only when it left that range).
+    if (frac_rev_ < T(0) || frac_rev_ >= T(1)) [[unlikely]] {
+      while (frac_rev_ >= T(1)) {
+        frac_rev_ -= T(1);
+        ++turns_;
+      }
+      while (frac_rev_ < T(0)) {
+        frac_rev_ += T(1);
+        --turns_;
+      }
     }
     return err;
   }
