@@ -6,12 +6,9 @@ set(focrt_can_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/src/frame.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sim_bus.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/socket_can.cpp)
-add_library(focrt_can STATIC ${focrt_can_sources})
+focrt_library(can SOURCES ${focrt_can_sources})
 # The SocketCAN test that boots in QEMU is one static, unsanitised executable built from these sources.
 set_property(GLOBAL PROPERTY FOCRT_CAN_SOURCES ${focrt_can_sources})
 set_property(GLOBAL PROPERTY FOCRT_CAN_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-add_library(focrt::can ALIAS focrt_can)
-target_include_directories(focrt_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(focrt_can PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)
 target_link_libraries(focrt_can PUBLIC Threads::Threads rt)

@@ -1,9 +1,6 @@
 # libs/config: YAML deployments (yaml-cpp) loaded through per-struct schema visitors.
 find_package(yaml-cpp REQUIRED)
-add_library(focrt_config STATIC src/deployment.cpp src/firmware_schema.cpp)
-add_library(focrt::config ALIAS focrt_config)
-target_include_directories(focrt_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(focrt_config PUBLIC cxx_std_20)
+focrt_library(config SOURCES src/deployment.cpp src/firmware_schema.cpp)
 target_link_libraries(focrt_config PUBLIC yaml-cpp focrt::rt focrt::interfaces)
 # sim_preset accepts the names of libs/motor's preset table (header-only).
 target_link_libraries(focrt_config PUBLIC focrt::motor)

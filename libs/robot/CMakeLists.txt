@@ -3,14 +3,11 @@
 # command vetting, the foot-tracking tolerance. Eigen fixed-size only. (The launcher, probe, loop reporting
 # and the command-line parser are libs/stack_tools and libs/cli.)
 find_package(Eigen3 REQUIRED NO_MODULE)
-add_library(focrt_robot STATIC
+focrt_library(robot SOURCES
   src/config_push.cpp
   src/impedance.cpp
   src/supervisor.cpp
   src/tracking.cpp)
-add_library(focrt::robot ALIAS focrt_robot)
-target_include_directories(focrt_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(focrt_robot PUBLIC cxx_std_20)
 # supervisor.hpp includes libs/foc's thermal model; the firmware's config schema comes with focrt::config.
 target_link_libraries(focrt_robot PUBLIC Eigen3::Eigen focrt::config focrt::interfaces focrt::rt focrt::ipc
                       focrt::foc)

@@ -7,13 +7,10 @@
 # The probe's foot-tracking figures and launch's tracking verdict use libs/robot's leg model (privately:
 # nothing of Eigen or libs/robot reaches this library's users' compile lines). Not RT, except
 # loop_report.hpp's fill_loop_stats.
-add_library(focrt_stack_tools STATIC
+focrt_library(stack_tools SOURCES
   src/launch.cpp
   src/launcher.cpp
   src/status.cpp
   src/stack_probe.cpp)
-add_library(focrt::stack_tools ALIAS focrt_stack_tools)
-target_include_directories(focrt_stack_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(focrt_stack_tools PUBLIC cxx_std_20)
 target_link_libraries(focrt_stack_tools PUBLIC focrt::cli focrt::config focrt::interfaces focrt::rt focrt::ipc
                       PRIVATE focrt::robot)

@@ -16,7 +16,7 @@ target_include_directories(focrt_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(focrt_dds_types focrt_dds_idl_generate)
 add_library(focrt::dds_types ALIAS focrt_dds_types)
 
-add_library(focrt_telemetry STATIC
+focrt_library(telemetry SOURCES
   src/status.cpp
   src/dds_config.cpp
   src/participant.cpp
@@ -30,9 +30,5 @@ add_library(focrt_telemetry STATIC
   src/bridge.cpp
   src/deployment.cpp
   src/setpoints.cpp
-  src/tool_args.cpp
-)
-add_library(focrt::telemetry ALIAS focrt_telemetry)
-target_include_directories(focrt_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  src/tool_args.cpp)
 target_link_libraries(focrt_telemetry PUBLIC focrt_dds_types focrt::interfaces focrt::config focrt::cli)
-target_compile_features(focrt_telemetry PUBLIC cxx_std_20)

@@ -2,10 +2,7 @@
 # query), reply collection with a deadline, staleness, joint <-> controller units, the diagnostic proxy.
 # libs/protocol is linked PRIVATE with its headers exported by hand: its INTERFACE target carries the MCU
 # flags (-fno-rtti -fno-exceptions), which must not reach the apps that also include iceoryx (typeid).
-add_library(focrt_transport STATIC src/frames.cpp src/cycle.cpp src/diagnostic_exchange.cpp src/setup.cpp)
-add_library(focrt::transport ALIAS focrt_transport)
-target_include_directories(focrt_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                                  ${PROJECT_SOURCE_DIR}/libs/protocol/include)
-target_compile_features(focrt_transport PUBLIC cxx_std_20)
+focrt_library(transport SOURCES src/frames.cpp src/cycle.cpp src/diagnostic_exchange.cpp src/setup.cpp)
+target_include_directories(focrt_transport PUBLIC ${PROJECT_SOURCE_DIR}/libs/protocol/include)
 target_link_libraries(focrt_transport PUBLIC focrt::can focrt::interfaces focrt::config focrt::rt
                                       PRIVATE focrt::protocol)
