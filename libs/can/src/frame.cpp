@@ -54,6 +54,13 @@ BusState next_bus_state(BusState state, const ErrorFrame& error) {
   return state;
 }
 
+void note_error_frame(const ErrorFrame& error, BusState& state, BusCounters& counters) {
+  ++counters.rx_error_frames;
+  const BusState before = state;
+  state = next_bus_state(state, error);
+  if (state == BusState::kBusOff && before != BusState::kBusOff) ++counters.bus_off_events;
+}
+
 std::string_view to_string(Status status) {
   switch (status) {
     case Status::kOk:

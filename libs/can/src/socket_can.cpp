@@ -381,10 +381,7 @@ Status SocketCan::receive(Received& out, std::chrono::nanoseconds timeout) {
       ErrorFrame e;
       e.classes = cf.can_id & CAN_ERR_MASK & error_class::kAll;
       std::memcpy(e.data.data(), cf.data, e.data.size());
-      ++counters_.rx_error_frames;
-      const BusState before = state_;
-      state_ = next_bus_state(state_, e);
-      if (state_ == BusState::kBusOff && before != BusState::kBusOff) ++counters_.bus_off_events;
+      note_error_frame(e, state_, counters_);
       if ((e.classes & user_error_mask_) == 0) continue;
       out.is_error = true;
       out.error = e;

@@ -59,6 +59,10 @@ struct BusCounters {
   std::uint64_t bus_off_events = 0;
 };
 
+// What a backend does with every error frame it receives, whatever its error mask: counts it, moves `state`
+// on (next_bus_state) and counts an entry into bus-off.
+void note_error_frame(const ErrorFrame& error, BusState& state, BusCounters& counters);
+
 class Bus {
  public:
   virtual ~Bus() = default;
