@@ -49,6 +49,22 @@ void publish(std::optional<Writer<T>>& w, const T& sample, TopicCounters& c) noe
   }
 }
 
+// Counts a sample as received; one of another message layout version is counted as rejected (false).
+template <class Msg>
+bool accept_version(const Msg& s, TopicCounters& c) noexcept {
+  ++c.received;
+  if (s.version == Msg::kVersion) return true;
+  ++c.rejected;
+  return false;
+}
+
+// The rate limit's verdict on a sample of time `t_ns`; a sample it skips is counted as decimated.
+bool admit(RateLimiter& rate, std::int64_t t_ns, TopicCounters& c) noexcept {
+  if (rate.admit(t_ns)) return true;
+  ++c.decimated;
+  return false;
+}
+
 }  // namespace
 
 struct Bridge::Impl {
@@ -129,63 +145,38 @@ Bridge::~Bridge() = default;
 
 void Bridge::on_motor_states(const interfaces::MotorStates& s, std::int64_t now_ns) noexcept {
   Impl& b = *impl_;
-  ++b.counters.motor_states.received;
-  ++b.counters.joint_states.received;
-  if (s.version != interfaces::MotorStates::kVersion) {
-    ++b.counters.motor_states.rejected;
-    ++b.counters.joint_states.rejected;
-    return;
-  }
+  // One sample feeds both topics: both count it, and both reject it.
+  const bool accepted = accept_version(s, b.counters.motor_states);
+  accept_version(s, b.counters.joint_states);
+  if (!accepted) return;
   b.fault_event(b.faults.on_motor_states(s, now_ns));
-  if (b.ms_rate.admit(s.sample_time_ns)) {
+  if (admit(b.ms_rate, s.sample_time_ns, b.counters.motor_states)) {
     publish(b.ms, b.ms_conv.convert(s, now_ns), b.counters.motor_states);
-  } else {
-    ++b.counters.motor_states.decimated;
   }
-  if (b.js_rate.admit(s.sample_time_ns)) {
+  if (admit(b.js_rate, s.sample_time_ns, b.counters.joint_states)) {
     publish(b.js, b.js_conv.convert(s, b.realtime_offset_ns), b.counters.joint_states);
-  } else {
-    ++b.counters.joint_states.decimated;
   }
 }
 
 void Bridge::on_motor_commands(const interfaces::MotorCommands& s, std::int64_t now_ns) noexcept {
   Impl& b = *impl_;
-  ++b.counters.motor_commands.received;
-  if (s.version != interfaces::MotorCommands::kVersion) {
-    ++b.counters.motor_commands.rejected;
-    return;
-  }
+  if (!accept_version(s, b.counters.motor_commands)) return;
   // Rate by the cycle the command belongs to, not by when it was published: publish times bunch up
   // when a process catches up, cycle times do not.
-  if (!b.mc_rate.admit(s.source_sample_time_ns)) {
-    ++b.counters.motor_commands.decimated;
-    return;
-  }
+  if (!admit(b.mc_rate, s.source_sample_time_ns, b.counters.motor_commands)) return;
   publish(b.mc, b.mc_conv.convert(s, now_ns), b.counters.motor_commands);
 }
 
 void Bridge::on_joint_commands(const interfaces::JointCommands& s, std::int64_t now_ns) noexcept {
   Impl& b = *impl_;
-  ++b.counters.joint_commands.received;
-  if (s.version != interfaces::JointCommands::kVersion) {
-    ++b.counters.joint_commands.rejected;
-    return;
-  }
-  if (!b.jc_rate.admit(s.source_sample_time_ns)) {
-    ++b.counters.joint_commands.decimated;
-    return;
-  }
+  if (!accept_version(s, b.counters.joint_commands)) return;
+  if (!admit(b.jc_rate, s.source_sample_time_ns, b.counters.joint_commands)) return;
   publish(b.jc, b.jc_conv.convert(s, now_ns), b.counters.joint_commands);
 }
 
 void Bridge::on_supervisor_status(const interfaces::SupervisorStatus& s, std::int64_t now_ns) noexcept {
   Impl& b = *impl_;
-  ++b.counters.supervisor_status.received;
-  if (s.version != interfaces::SupervisorStatus::kVersion) {
-    ++b.counters.supervisor_status.rejected;
-    return;
-  }
+  if (!accept_version(s, b.counters.supervisor_status)) return;
   b.fault_event(b.faults.on_supervisor_status(s, now_ns));
   const auto state = static_cast<std::uint8_t>(s.state);
   const auto reason = static_cast<std::uint8_t>(s.fault_reason);
@@ -203,11 +194,7 @@ void Bridge::on_supervisor_status(const interfaces::SupervisorStatus& s, std::in
 
 void Bridge::on_loop_stats(const interfaces::LoopStats& s, std::int64_t now_ns) noexcept {
   Impl& b = *impl_;
-  ++b.counters.loop_stats.received;
-  if (s.version != interfaces::LoopStats::kVersion) {
-    ++b.counters.loop_stats.rejected;
-    return;
-  }
+  if (!accept_version(s, b.counters.loop_stats)) return;
   Impl::ProcessRate* slot = nullptr;
   for (auto& r : b.ls_rates) {
     if (r.used && r.name == s.process) {
@@ -224,10 +211,7 @@ void Bridge::on_loop_stats(const interfaces::LoopStats& s, std::int64_t now_ns) 
   }
   // More processes than slots: share the last slot's limit rather than drop them.
   if (slot == nullptr) slot = &b.ls_rates.back();
-  if (!slot->rate.admit(s.publish_time_ns)) {
-    ++b.counters.loop_stats.decimated;
-    return;
-  }
+  if (!admit(slot->rate, s.publish_time_ns, b.counters.loop_stats)) return;
   publish(b.ls, b.ls_conv.convert(s, now_ns), b.counters.loop_stats);
 }
 
