@@ -24,17 +24,11 @@
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
-#include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/periodic_loop.hpp"
-#include "focrt/rt/process_setup.hpp"
-#include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
-#include "focrt/stack_tools/loop_report.hpp"
+#include "focrt/stack_tools/rt_app.hpp"
 #include "focrt/transport/cycle.hpp"
 #include "focrt/transport/setup.hpp"
-#if FOCRT_APP_ALLOC_GUARD
-#include "focrt/rt/alloc_guard.hpp"
-#endif
 
 namespace {
 
@@ -74,10 +68,7 @@ int main(int argc, char** argv) {
   if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
 
   // ---- configure
-  if (auto st = focrt::rt::install_stop_signal_handlers(); !st) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
-    return 1;
-  }
+  if (!focrt::stack_tools::install_stop_handlers(kProcess)) return 1;
   auto d = focrt::config::load_deployment(path);
   if (!d) {
     std::fprintf(stderr, "%s\n", d.error().c_str());
@@ -115,10 +106,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kProcess, cycle.error().c_str());
     return 1;
   }
-  if (auto st = focrt::ipc::init_runtime(std::string(kProcess) + "-" + d->robot); !st) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
-    return 1;
-  }
+  if (!focrt::stack_tools::init_ipc_runtime(kProcess, d->robot)) return 1;
   namespace ports = focrt::can_transport_ports;
   auto states_pub = focrt::ipc::create_publisher(d->robot, ports::kMotorStates);
   auto reply_pub = focrt::ipc::create_publisher(d->robot, ports::kDiagnosticReply);
@@ -131,21 +119,12 @@ int main(int argc, char** argv) {
   }
 
   // ---- activate
-  const auto rtc = focrt::config::rt_config_for(*d, kProcess);
-  if (!rtc) {
-    std::fprintf(stderr, "%s: no process-table entry\n", kProcess);
-    return 1;
-  }
-  const focrt::rt::RtSetupReport report = focrt::rt::setup_realtime(*rtc);
-  if (!report.ok) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
-    return 1;
-  }
-  if (!report.message.empty()) std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+  const auto report = focrt::stack_tools::activate_realtime(*d, kProcess);
+  if (!report) return 1;
   std::printf("%s: running robot %s, %zu motors on %zu buses, period %lld us, reply deadline %lld us, %s\n",
               kProcess, d->robot.c_str(), setup->motors.size(), d->buses.size(),
               static_cast<long long>(opt.period_ns / 1000), static_cast<long long>(deadline_ns / 1000),
-              report.realtime ? "SCHED_FIFO" : "development fallback (not real-time)");
+              report->realtime ? "SCHED_FIFO" : "development fallback (not real-time)");
   std::fflush(stdout);
   focrt::rt::SystemdNotifier notifier;
   notifier.ready();
@@ -155,26 +134,24 @@ int main(int argc, char** argv) {
   fi::MotorStates states{};
   fi::DiagnosticRequest request{};
   fi::DiagnosticReply reply{};
-  fi::LoopStats stats{};
-  std::strncpy(stats.process.data(), kProcess, stats.process.size() - 1);
-  stats.pid = static_cast<std::uint32_t>(getpid());
-  stats.period_ns = opt.period_ns;
-  stats.realtime = report.realtime ? 1 : 0;
   focrt::rt::PeriodicLoop loop(opt.period_ns);
   const std::int64_t start_ns = focrt::rt::now_ns();
-  std::int64_t next_stats_ns = start_ns + 1'000'000'000;
+  focrt::stack_tools::LoopStatsTicker stats(kProcess, opt.period_ns, report->realtime, 1'000'000'000,
+                                            start_ns + 1'000'000'000);
   auto& t = *cycle;
-  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
-  auto watchdog = focrt::rt::LoopWatchdog::start(kProcess);
-  if (!watchdog) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, watchdog.error().c_str());
-    return 1;
-  }
-#if FOCRT_APP_ALLOC_GUARD
-  focrt::rt::AllocationGuard guard;
-#endif
+  // The loop's figures: deadline misses are missed replies, dropped samples the commands' sequence gaps.
+  auto count = [&] {
+    focrt::stack_tools::LoopFigures& f = stats.figures();
+    f.cycles = loop.counters().cycles;
+    f.overruns = loop.counters().overruns;
+    f.missed_periods = loop.counters().missed_periods;
+    f.deadline_misses = t.counters().missed_replies;
+    f.dropped_samples = cmd_sub->sequence_gaps();
+  };
+  focrt::stack_tools::LoopGuard guard(kProcess);
+  if (!guard.ok()) return 1;
   loop.run([&](const focrt::rt::CycleInfo& info) {
-    (*watchdog)->beat();
+    guard.beat();
     if (cmd_sub->take_latest(commands) > 0) t.offer_commands(commands);
     // The reply deadline counts from when the queries actually left (a late wake-up still gets the full
     // reply budget), but never past 0.9 of the period: the cycle must end before the next release.
@@ -194,25 +171,15 @@ int main(int argc, char** argv) {
 
     const std::int64_t now = focrt::rt::now_ns();
     notifier.kick_if_due(now);
-    if (now >= next_stats_ns) {
-      next_stats_ns += 1'000'000'000;
-      const auto& lc = loop.counters();
-      ++stats.seq;
-      stats.publish_time_ns = now;
-      stats.cycles = lc.cycles;
-      stats.overruns = lc.overruns;
-      stats.missed_periods = lc.missed_periods;
-      stats.deadline_misses = t.counters().missed_replies;
-      stats.dropped_samples = cmd_sub->sequence_gaps();
-      stats.wake_latency = focrt::stack_tools::summarize(loop.wake_latency());
-      stats.cycle_time = focrt::stack_tools::summarize(loop.cycle_time());
-      stats.cycle_time_buckets = loop.cycle_time().buckets();
-      stats_pub->publish(stats);
+    if (stats.due(now)) {
+      count();
+      stats.publish(*stats_pub, loop.wake_latency(), loop.cycle_time());
       if (verbose) {
         const auto& c = t.counters();
         std::printf("%s: cycles %llu overruns %llu replies %llu missed %llu commands %llu query-only %llu\n",
                     kProcess, static_cast<unsigned long long>(c.cycles),
-                    static_cast<unsigned long long>(lc.overruns), static_cast<unsigned long long>(c.replies),
+                    static_cast<unsigned long long>(loop.counters().overruns),
+                    static_cast<unsigned long long>(c.replies),
                     static_cast<unsigned long long>(c.missed_replies),
                     static_cast<unsigned long long>(c.command_frames),
                     static_cast<unsigned long long>(c.query_only_frames));
@@ -223,11 +190,7 @@ int main(int argc, char** argv) {
   });
 
   // ---- deactivate: the motors are left stopped, whatever the supervisor last commanded.
-  (*watchdog)->stop();
-  long long allocations = -1;
-#if FOCRT_APP_ALLOC_GUARD
-  allocations = static_cast<long long>(guard.allocations());
-#endif
+  const long long allocations = guard.finish();
   notifier.stopping();
   const std::size_t stopped = t.send_stop_all();
   focrt::rt::leave_realtime();
@@ -250,14 +213,7 @@ int main(int argc, char** argv) {
       static_cast<long long>(loop.wake_latency().percentile_ns(0.99) / 1000),
       static_cast<long long>(loop.cycle_time().percentile_ns(0.99) / 1000),
       static_cast<long long>(loop.cycle_time().max_ns() / 1000));
-  focrt::stack_tools::LoopFigures fig;
-  fig.cycles = loop.counters().cycles;
-  fig.overruns = loop.counters().overruns;
-  fig.missed_periods = loop.counters().missed_periods;
-  fig.deadline_misses = c.missed_replies;
-  fig.dropped_samples = cmd_sub->sequence_gaps();
-  fig.realtime = report.realtime;
-  fig.period_ns = opt.period_ns;
-  focrt::stack_tools::print_exit_line(stderr, kProcess, fig, allocations);
+  count();
+  stats.print_exit_line(allocations);
   return 0;
 }

@@ -21,15 +21,9 @@
 #include "focrt/robot/impedance.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
-#include "focrt/rt/loop_watchdog.hpp"
-#include "focrt/rt/process_setup.hpp"
-#include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
-#include "focrt/stack_tools/loop_report.hpp"
+#include "focrt/stack_tools/rt_app.hpp"
 #include "impedance_ports.hpp"
-#if FOCRT_APP_ALLOC_GUARD
-#include "focrt/rt/alloc_guard.hpp"
-#endif
 
 namespace {
 
@@ -61,14 +55,7 @@ int main(int argc, char** argv) {
   const auto spec = config::effective_process_rt(d, kName);
   const double rate_hz = spec ? spec->rate_hz : 1000.0;
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
-  if (auto s = rt::install_stop_signal_handlers(); !s) {
-    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
-    return 1;
-  }
-  if (auto s = ipc::init_runtime(std::string(kName) + "-" + d.robot); !s) {
-    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
-    return 1;
-  }
+  if (!stack_tools::install_stop_handlers(kName) || !stack_tools::init_ipc_runtime(kName, d.robot)) return 1;
   namespace ports = impedance_ports;
   auto states_sub = ipc::create_subscriber(d.robot, ports::kMotorStates);
   auto cmd_pub = ipc::create_publisher(d.robot, ports::kJointCommands);
@@ -94,56 +81,33 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  auto cfg = config::rt_config_for(d, kName);
-  const rt::RtSetupReport rep = rt::setup_realtime(*cfg);
-  if (!rep.ok) {
-    std::fprintf(stderr, "%s\n", rep.message.c_str());
-    return 1;
-  }
-  if (!rep.message.empty()) std::fprintf(stderr, "%s\n", rep.message.c_str());
+  const auto rep = stack_tools::activate_realtime(d, kName);
+  if (!rep) return 1;
   rt::SystemdNotifier notifier;
   notifier.ready();
   std::fprintf(stderr, "%s: running (robot %s, %s controller, %s, setpoints %s)\n", kName, d.robot.c_str(),
-               ctl.cartesian() ? "cartesian" : "joint", rep.realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback",
+               ctl.cartesian() ? "cartesian" : "joint", rep->realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback",
                ctl.setpoints_enabled() ? "enabled" : "disabled");
 
   interfaces::MotorStates states{};
   interfaces::JointSetpoints setpoints{};
-  std::uint64_t seq = 0, hb_seq = 0, stats_seq = 0;
-  stack_tools::LoopFigures fig;
-  fig.period_ns = period_ns;
-  fig.realtime = rep.realtime;
+  std::uint64_t seq = 0, hb_seq = 0;
   rt::LatencyHistogram wake;
   // Two missed producer periods are a deadline miss; one period of work is the budget.
   rt::DataTriggeredLoop loop(2 * period_ns, period_ns);
-  std::int64_t next_stats_ns = rt::now_ns();
+  stack_tools::LoopStatsTicker stats(kName, period_ns, rep->realtime, 100'000'000, rt::now_ns());
   auto stats_tick = [&](std::int64_t now) {
-    if (now < next_stats_ns) return;
-    next_stats_ns = now + 100'000'000;
-    const auto& c = loop.counters();
-    fig.cycles = c.cycles;
-    fig.overruns = c.overruns;
-    fig.deadline_misses = c.deadline_misses;
-    fig.dropped_samples = states_sub->sequence_gaps();
-    stats_pub->publish_with([&](interfaces::LoopStats& s) {
-      stack_tools::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
-      s.seq = ++stats_seq;
-    });
+    if (!stats.due(now)) return;
+    stats.set_counters(loop.counters(), states_sub->sequence_gaps());
+    stats.publish(*stats_pub, wake, loop.cycle_time());
     notifier.kick_if_due(now);
   };
-  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
-  auto watchdog = rt::LoopWatchdog::start(kName);
-  if (!watchdog) {
-    std::fprintf(stderr, "%s: %s\n", kName, watchdog.error().c_str());
-    return 1;
-  }
-#if FOCRT_APP_ALLOC_GUARD
-  rt::AllocationGuard guard;
-#endif
+  stack_tools::LoopGuard guard(kName);
+  if (!guard.ok()) return 1;
   loop.run(
       *waiter,
       [&](const rt::DataCycleInfo& info) {
-        (*watchdog)->beat();
+        guard.beat();
         if (states_sub->take_latest(states) == 0) return;
         wake.record(info.wake_ns - states.publish_time_ns);
         if (sp_sub && sp_sub->take_latest(setpoints) > 0) ctl.on_setpoints(setpoints);
@@ -161,15 +125,11 @@ int main(int argc, char** argv) {
         stats_tick(info.wake_ns);
       },
       [&](const rt::DataCycleInfo& info) {
-        (*watchdog)->beat();
+        guard.beat();
         stats_tick(info.wake_ns);
       });
 
-  (*watchdog)->stop();
-  long long allocations = -1;
-#if FOCRT_APP_ALLOC_GUARD
-  allocations = static_cast<long long>(guard.allocations());
-#endif
+  const long long allocations = guard.finish();
   rt::leave_realtime();
   // Tell the supervisor at once that no more commands will come (it takes the safe action).
   hb_pub->publish_with([&](interfaces::ControllerHeartbeat& hb) {
@@ -179,12 +139,8 @@ int main(int argc, char** argv) {
     hb.publish_time_ns = rt::now_ns();
   });
   notifier.stopping();
-  const auto& c = loop.counters();
-  fig.cycles = c.cycles;
-  fig.overruns = c.overruns;
-  fig.deadline_misses = c.deadline_misses;
-  fig.dropped_samples = states_sub->sequence_gaps();
-  stack_tools::print_exit_line(stderr, kName, fig, allocations);
+  stats.set_counters(loop.counters(), states_sub->sequence_gaps());
+  stats.print_exit_line(allocations);
   if (ctl.setpoints_enabled()) {
     std::fprintf(stderr, "%s: setpoints applied %llu, held for age %llu joint-cycles%s\n", kName,
                  static_cast<unsigned long long>(ctl.setpoints_applied()),

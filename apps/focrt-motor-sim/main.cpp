@@ -24,14 +24,12 @@
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
-#include "focrt/rt/loop_watchdog.hpp"
-#include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
 #include "focrt/sim/sim_rig.hpp"
 #include "focrt/sim/sim_runner.hpp"
 #include "focrt/sim/sim_truth.hpp"
-#include "focrt/stack_tools/loop_report.hpp"
+#include "focrt/stack_tools/rt_app.hpp"
 #include "motor_sim_ports.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
@@ -68,10 +66,7 @@ int main(int argc, char** argv) {
   const int substeps = static_cast<int>(substeps_arg);
 
   // ---- configure
-  if (auto st = focrt::rt::install_stop_signal_handlers(); !st) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
-    return 1;
-  }
+  if (!focrt::stack_tools::install_stop_handlers(kProcess)) return 1;
   auto d = focrt::config::load_deployment(path);
   if (!d) {
     std::fprintf(stderr, "%s\n", d.error().c_str());
@@ -131,10 +126,7 @@ int main(int argc, char** argv) {
   std::optional<focrt::ipc::Publisher<focrt::sim::SimTruth>> truth_pub;
   std::optional<focrt::ipc::Publisher<fi::LoopStats>> stats_pub;
   if (ipc) {
-    if (auto st = focrt::ipc::init_runtime(std::string(kProcess) + "-" + d->robot); !st) {
-      std::fprintf(stderr, "%s: %s\n", kProcess, st.message().c_str());
-      return 1;
-    }
+    if (!focrt::stack_tools::init_ipc_runtime(kProcess, d->robot)) return 1;
     auto tp = focrt::ipc::create_publisher(d->robot, focrt::motor_sim_ports::kSimTruth);
     auto sp = focrt::ipc::create_publisher(d->robot, focrt::motor_sim_ports::kLoopStats);
     if (!tp || !sp) {
@@ -146,17 +138,8 @@ int main(int argc, char** argv) {
   }
 
   // ---- activate
-  const auto rtc = focrt::config::rt_config_for(*d, kProcess);
-  if (!rtc) {
-    std::fprintf(stderr, "%s: no process-table entry\n", kProcess);
-    return 1;
-  }
-  const focrt::rt::RtSetupReport report = focrt::rt::setup_realtime(*rtc);
-  if (!report.ok) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
-    return 1;
-  }
-  if (!report.message.empty()) std::fprintf(stderr, "%s: %s\n", kProcess, report.message.c_str());
+  const auto report = focrt::stack_tools::activate_realtime(*d, kProcess);
+  if (!report) return 1;
   auto& r = **runner;
   auto& sim = **rig;
   r.start();  // receiver threads inherit the CPU and scheduling just set
@@ -172,29 +155,29 @@ int main(int argc, char** argv) {
       rig_cfg->load == focrt::sim::SimLoad::kLeg       ? "two-link leg"
       : rig_cfg->load == focrt::sim::SimLoad::kInertia ? "inertia"
                                                        : "none",
-      report.realtime ? "SCHED_FIFO" : "development fallback (not real-time)");
+      report->realtime ? "SCHED_FIFO" : "development fallback (not real-time)");
   std::fflush(stdout);
 
   // ---- loop
-  fi::LoopStats stats{};
-  std::strncpy(stats.process.data(), kProcess, stats.process.size() - 1);
-  stats.pid = static_cast<std::uint32_t>(getpid());
-  stats.period_ns = 1'000'000;
-  stats.realtime = report.realtime ? 1 : 0;
   const std::int64_t start_ns = focrt::rt::now_ns();
-  std::int64_t next_stats_ns = start_ns + 1'000'000'000;
+  // One loop period is one 1 ms chunk.
+  focrt::stack_tools::LoopStatsTicker stats(kProcess, 1'000'000, report->realtime, 1'000'000'000,
+                                            start_ns + 1'000'000'000);
+  // The loop's figures: overruns are late chunks, missed periods the ms given up by resyncs, dropped
+  // samples the receive rings' overflows.
+  auto count = [&] {
+    const auto& s = r.stats();
+    focrt::stack_tools::LoopFigures& f = stats.figures();
+    f.cycles = s.chunks;
+    f.overruns = s.late_chunks;
+    f.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
+    f.dropped_samples = s.rx_ring_overflows;
+  };
   focrt::rt::StopFlag& stop = focrt::rt::process_stop_flag();
-  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
-  auto watchdog = focrt::rt::LoopWatchdog::start(kProcess);
-  if (!watchdog) {
-    std::fprintf(stderr, "%s: %s\n", kProcess, watchdog.error().c_str());
-    return 1;
-  }
-#if FOCRT_APP_ALLOC_GUARD
-  focrt::rt::AllocationGuard guard;  // the stepping thread, from its first chunk on
-#endif
+  focrt::stack_tools::LoopGuard guard(kProcess);  // the stepping thread, from its first chunk on
+  if (!guard.ok()) return 1;
   r.run(stop, [&](const focrt::sim::ChunkInfo& info) {
-    (*watchdog)->beat();
+    guard.beat();
     notifier.kick_if_due(info.end_ns);
     if (truth_pub) {
       truth_pub->publish_with([&](focrt::sim::SimTruth& t) {
@@ -215,20 +198,11 @@ int main(int argc, char** argv) {
       });
     }
     const std::int64_t now = info.end_ns;
-    if (now >= next_stats_ns) {
-      next_stats_ns += 1'000'000'000;
-      const auto& s = r.stats();
-      ++stats.seq;
-      stats.publish_time_ns = now;
-      stats.cycles = s.chunks;
-      stats.overruns = s.late_chunks;
-      stats.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
-      stats.dropped_samples = s.rx_ring_overflows;
-      stats.wake_latency = focrt::stack_tools::summarize(r.lag());
-      stats.cycle_time = focrt::stack_tools::summarize(r.compute_time());
-      stats.cycle_time_buckets = r.compute_time().buckets();
-      if (stats_pub) stats_pub->publish(stats);
+    if (stats.due(now)) {
+      count();
+      if (stats_pub) stats.publish(*stats_pub, r.lag(), r.compute_time());
       if (verbose) {
+        const auto& s = r.stats();
         std::printf(
             "%s: sim %.3f s, behind %lld us (p99 %lld us), late chunks %llu, resyncs %llu, frames %llu\n",
             kProcess, sim.time_s(), static_cast<long long>(s.behind_ns / 1000),
@@ -242,12 +216,9 @@ int main(int argc, char** argv) {
   });
 
   // ---- deactivate
-  (*watchdog)->stop();
+  guard.stop_watchdog();
   notifier.stopping();
-  long long allocations = -1;
-#if FOCRT_APP_ALLOC_GUARD
-  allocations = static_cast<long long>(guard.allocations());
-#endif
+  long long allocations = guard.allocations();
   r.stop();
   if (allocations >= 0) allocations += r.receiver_allocations();
   focrt::rt::leave_realtime();
@@ -268,13 +239,7 @@ int main(int argc, char** argv) {
       static_cast<long long>(r.compute_time().percentile_ns(0.99) / 1000),
       static_cast<unsigned long long>(s.frames_in), static_cast<unsigned long long>(s.replies_out),
       static_cast<unsigned long long>(s.rx_ring_overflows));
-  focrt::stack_tools::LoopFigures fig;
-  fig.cycles = s.chunks;
-  fig.overruns = s.late_chunks;
-  fig.missed_periods = static_cast<std::uint64_t>(s.slipped_ns / 1'000'000);
-  fig.dropped_samples = s.rx_ring_overflows;
-  fig.realtime = report.realtime;
-  fig.period_ns = stats.period_ns;
-  focrt::stack_tools::print_exit_line(stderr, kProcess, fig, allocations);
+  count();
+  stats.print_exit_line(allocations);
   return 0;
 }

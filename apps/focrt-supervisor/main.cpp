@@ -31,15 +31,10 @@
 #include "focrt/robot/supervisor.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/data_loop.hpp"
-#include "focrt/rt/loop_watchdog.hpp"
-#include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
-#include "focrt/stack_tools/loop_report.hpp"
+#include "focrt/stack_tools/rt_app.hpp"
 #include "supervisor_ports.hpp"
-#if FOCRT_APP_ALLOC_GUARD
-#include "focrt/rt/alloc_guard.hpp"
-#endif
 
 namespace {
 
@@ -110,14 +105,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   robot::Supervisor& sup = *sup_r;
-  if (auto s = rt::install_stop_signal_handlers(); !s) {
-    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
-    return 1;
-  }
-  if (auto s = ipc::init_runtime(std::string(kName) + "-" + d.robot); !s) {
-    std::fprintf(stderr, "%s: %s\n", kName, s.message().c_str());
-    return 1;
-  }
+  if (!stack_tools::install_stop_handlers(kName) || !stack_tools::init_ipc_runtime(kName, d.robot)) return 1;
   namespace ports = supervisor_ports;
   auto states_sub = ipc::create_subscriber(d.robot, ports::kMotorStates);
   auto cmds_sub = ipc::create_subscriber(d.robot, ports::kJointCommands);
@@ -164,7 +152,7 @@ int main(int argc, char** argv) {
   interfaces::ControllerHeartbeat hb{};
   interfaces::SupervisorStatus status{};
   interfaces::JointSetpoints sp_in{}, sp_out{};
-  std::uint64_t out_seq = 0, status_seq = 0, stats_seq = 0, sp_seq = 0;
+  std::uint64_t out_seq = 0, status_seq = 0, sp_seq = 0;
   // RT: vets the newest raw setpoint, if one arrived, and republishes it for the controller (a rejected
   // one is not republished: the controller keeps, then holds, its previous reference).
   auto vet_setpoints = [&] {
@@ -204,54 +192,31 @@ int main(int argc, char** argv) {
   }
 
   // ---- activate
-  auto cfg = config::rt_config_for(d, kName);
-  const rt::RtSetupReport rep = rt::setup_realtime(*cfg);
-  if (!rep.ok) {
-    std::fprintf(stderr, "%s\n", rep.message.c_str());
-    return 1;
-  }
-  if (!rep.message.empty()) std::fprintf(stderr, "%s\n", rep.message.c_str());
+  const auto rep = stack_tools::activate_realtime(d, kName);
+  if (!rep) return 1;
   rt::SystemdNotifier notifier;
   notifier.ready();
   std::fprintf(stderr, "%s: running (robot %s, %s, heartbeat timeout %u cycles, safe action %s)\n", kName,
-               d.robot.c_str(), rep.realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback",
+               d.robot.c_str(), rep->realtime ? "SCHED_FIFO" : "SCHED_OTHER fallback",
                sup.heartbeat_timeout_cycles(),
                d.supervisor.safe_action == interfaces::SafeAction::kDamp ? "damp" : "stop");
 
   // ---- loop. The deadline: MotorStates missing for 20 cycles means the transport is gone.
   rt::DataTriggeredLoop loop(20 * period_ns, period_ns);
-  stack_tools::LoopFigures fig;
-  fig.period_ns = period_ns;
-  fig.realtime = rep.realtime;
   rt::LatencyHistogram wake;  // states publish → supervisor wake
-  std::int64_t next_stats_ns = rt::now_ns();
+  stack_tools::LoopStatsTicker stats(kName, period_ns, rep->realtime, 100'000'000, rt::now_ns());
   auto stats_tick = [&](std::int64_t now) {
-    if (now < next_stats_ns) return;
-    next_stats_ns = now + 100'000'000;
-    const auto& c = loop.counters();
-    fig.cycles = c.cycles;
-    fig.overruns = c.overruns;
-    fig.deadline_misses = c.deadline_misses;
-    fig.dropped_samples = states_sub->sequence_gaps();
-    stats_pub->publish_with([&](interfaces::LoopStats& s) {
-      stack_tools::fill_loop_stats(s, kName, fig, wake, loop.cycle_time());
-      s.seq = ++stats_seq;
-    });
+    if (!stats.due(now)) return;
+    stats.set_counters(loop.counters(), states_sub->sequence_gaps());
+    stats.publish(*stats_pub, wake, loop.cycle_time());
     notifier.kick_if_due(now);
   };
-  // A loop that stops completing cycles (iceoryx publisher livelock) ends the process: docs/host-stack.md.
-  auto watchdog = rt::LoopWatchdog::start(kName);
-  if (!watchdog) {
-    std::fprintf(stderr, "%s: %s\n", kName, watchdog.error().c_str());
-    return 1;
-  }
-#if FOCRT_APP_ALLOC_GUARD
-  rt::AllocationGuard guard;
-#endif
+  stack_tools::LoopGuard guard(kName);
+  if (!guard.ok()) return 1;
   loop.run(
       *waiter,
       [&](const rt::DataCycleInfo& info) {
-        (*watchdog)->beat();
+        guard.beat();
         const std::int64_t now = info.wake_ns;
         if (hb_sub->take_latest(hb) > 0) sup.on_heartbeat(hb, now);
         bool new_states = false;
@@ -268,29 +233,22 @@ int main(int argc, char** argv) {
         stats_tick(now);
       },
       [&](const rt::DataCycleInfo& info) {
-        (*watchdog)->beat();
+        guard.beat();
         if (sup.on_states_timeout(info.wake_ns, out)) publish_out(rt::now_ns());
         publish_status(rt::now_ns());
         stats_tick(info.wake_ns);
       });
 
   // ---- deactivate: every motor stopped.
-  (*watchdog)->stop();
+  guard.stop_watchdog();
   const std::int64_t now = rt::now_ns();
   sup.shutdown(now, out);
   publish_out(now);
   publish_status(now);
-  long long allocations = -1;
-#if FOCRT_APP_ALLOC_GUARD
-  allocations = static_cast<long long>(guard.allocations());
-#endif
+  const long long allocations = guard.allocations();
   rt::leave_realtime();
   notifier.stopping();
-  const auto& c = loop.counters();
-  fig.cycles = c.cycles;
-  fig.overruns = c.overruns;
-  fig.deadline_misses = c.deadline_misses;
-  fig.dropped_samples = states_sub->sequence_gaps();
-  stack_tools::print_exit_line(stderr, kName, fig, allocations);
+  stats.set_counters(loop.counters(), states_sub->sequence_gaps());
+  stats.print_exit_line(allocations);
   return 0;
 }

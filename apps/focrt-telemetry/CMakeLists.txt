@@ -20,8 +20,4 @@ add_executable(focrt-plot tools_main.cpp)
 target_compile_definitions(focrt-plot PRIVATE FOCRT_TOOL_PLOT)
 target_link_libraries(focrt-plot PRIVATE focrt::telemetry focrt::rt)
 
-# telemetry_ports.hpp: the process's topics and queue depths, for the process and the tests.
-add_library(focrt_telemetry_ports INTERFACE)
-add_library(focrt::telemetry_ports ALIAS focrt_telemetry_ports)
-target_include_directories(focrt_telemetry_ports INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(focrt_telemetry_ports INTERFACE focrt::ipc)
+focrt_add_ports_library(telemetry)

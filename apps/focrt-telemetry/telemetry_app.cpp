@@ -15,6 +15,7 @@
 #include "focrt/ipc/observer_ring.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/latency_histogram.hpp"
+#include "focrt/rt/loop_stats.hpp"
 #include "focrt/rt/stop_signal.hpp"
 #include "focrt/rt/systemd_notify.hpp"
 #include "focrt/telemetry/bridge.hpp"
@@ -259,16 +260,8 @@ int run_telemetry(const config::Deployment& d, const Options& opt) {
       own.seq += 1;
       own.publish_time_ns = t1;
       own.dropped_samples = dropped();
-      auto fill = [](fi::LatencySummary& s, const rt::LatencyHistogram& h) {
-        s.count = h.count();
-        s.p50_ns = h.percentile_ns(0.50);
-        s.p99_ns = h.percentile_ns(0.99);
-        s.p999_ns = h.percentile_ns(0.999);
-        s.max_ns = h.max_ns();
-        s.mean_ns = h.mean_ns();
-      };
-      fill(own.wake_latency, wake);
-      fill(own.cycle_time, work);
+      own.wake_latency = rt::summarize(wake);
+      own.cycle_time = rt::summarize(work);
       const std::size_t nb = std::min(own.cycle_time_buckets.size(), work.buckets().size());
       std::copy_n(work.buckets().begin(), nb, own.cycle_time_buckets.begin());
       bridge->on_loop_stats(own, t1);
