@@ -55,6 +55,32 @@ TEST(TrajectoryLimiter, TrapezoidalMoveRespectsLimitsAndTakesTheAnalyticTime) {
   EXPECT_NEAR(r.final_vel, 0.0, 1e-9);
 }
 
+// Once on a target at rest the setpoint stays exactly there (no drift, no acceleration, complete), and a
+// new target sets it moving again within the acceleration limit.
+TEST(TrajectoryLimiter, HoldsExactlyOnATargetAtRestAndLeavesItForANewOne) {
+  TrajectoryLimiter<float> tl;
+  const TrajectoryLimits<float> lim{3.0f, 30.0f};
+  const float dt = 25e-6f;
+  tl.reset(0.0f, 0.0f);
+  int steps = 0;
+  while (!tl.setpoint().complete && steps < 100000) {
+    tl.isr_update(0.5f, 0.0f, lim, dt);
+    ++steps;
+  }
+  ASSERT_TRUE(tl.setpoint().complete);
+  for (int i = 0; i < 1000; ++i) {
+    const auto& sp = tl.isr_update(0.5f, 0.0f, lim, dt);
+    ASSERT_EQ(sp.position_rev, 0.5f);
+    ASSERT_EQ(sp.velocity_rev_s, 0.0f);
+    ASSERT_EQ(sp.acceleration_rev_s2, 0.0f);
+    ASSERT_TRUE(sp.complete);
+  }
+  const auto& sp = tl.isr_update(0.0f, 0.0f, lim, dt);
+  EXPECT_FALSE(sp.complete);
+  EXPECT_LT(sp.velocity_rev_s, 0.0f);
+  EXPECT_LE(std::fabs(sp.velocity_rev_s), 30.0f * dt * 1.0001f);
+}
+
 TEST(TrajectoryLimiter, TriangularMoveWhenCruiseSpeedIsNotReached) {
   // 0 → 0.1 rev at a_max 10: t = 2·sqrt(d/a) = 0.2 s, peak speed sqrt(a·d) = 1 rev/s.
   const float dt = 1.0f / 40000.0f;

@@ -33,6 +33,35 @@ TYPED_TEST(CurrentLoopTest, VoltageNeverExceedsLimit) {
   }
 }
 
+// The common path (isr_update with finite inputs) and the checked step give the same voltages, saturation
+// flags and integrators, inside the voltage limit and on it, over a run where both keep their own state.
+TYPED_TEST(CurrentLoopTest, CommonPathMatchesTheCheckedStep) {
+  using T = TypeParam;
+  CurrentLoop<T> common(config<T>());
+  CurrentLoop<T> checked(config<T>());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> small(-2.0, 2.0), large(-80.0, 80.0), w(-3000.0, 3000.0);
+  const T vmax = T(kVbus / std::sqrt(3.0));
+  int saturated_steps = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const bool big = (i / 200) % 2 == 1;  // alternating stretches inside and on the limit
+    const Dq<T> ref{T(big ? large(rng) : small(rng)), T(big ? large(rng) : small(rng))};
+    const Dq<T> meas{T(small(rng)), T(small(rng))};
+    const T omega = T(w(rng));
+    const auto a = common.isr_update(ref, meas, omega, T(kVbus));
+    const auto b = checked.isr_update_checked(ref, meas, omega, T(kVbus));
+    ASSERT_NEAR(a.v_V.d, b.v_V.d, 10 * vmax * tol<T>()) << i;
+    ASSERT_NEAR(a.v_V.q, b.v_V.q, 10 * vmax * tol<T>()) << i;
+    ASSERT_EQ(a.saturated, b.saturated) << i;
+    ASSERT_EQ(a.v_limit_V, b.v_limit_V) << i;
+    ASSERT_NEAR(common.pi_d().integrator(), checked.pi_d().integrator(), 10 * vmax * tol<T>()) << i;
+    ASSERT_NEAR(common.pi_q().integrator(), checked.pi_q().integrator(), 10 * vmax * tol<T>()) << i;
+    saturated_steps += a.saturated ? 1 : 0;
+  }
+  EXPECT_GT(saturated_steps, 500);   // the limit was exercised
+  EXPECT_LT(saturated_steps, 3500);  // and so was the inside
+}
+
 TYPED_TEST(CurrentLoopTest, DAxisGetsPriorityWhenBothAxesSaturate) {
   using T = TypeParam;
   CurrentLoop<T> loop(config<T>());
