@@ -258,8 +258,8 @@ int main() {
     std::sscanf(r, "servo_ram_bytes %lu", &ram);
   const bool pass = std::strstr(out.c_str(), "fw_selftest PASS") != nullptr;
   std::printf("Cortex-M4F (qemu mps2-an386, -icount shift=0, SysTick):\n");
-  std::printf("  instructions per ISR step: %lu (average of %lu steps; goal <= 1000, stretch <= 600)%s\n",
-              instr, steps, pass ? "" : "  [self-test FAILED]");
+  std::printf("  instructions per ISR step: %lu (average of %lu steps; goal <= 600)%s\n", instr, steps,
+              pass ? "" : "  [self-test FAILED]");
   Breakdown b;
   if (steps != 0 && isr_breakdown(elf, b)) {
     std::printf("  where they go (QEMU execution log of the ISR's code, %.1f per step in all):\n",
