@@ -111,9 +111,10 @@ class TrajectoryLimiter {
     const T a_step = c_.a_step;
     // Locked on when following the target for this step stays inside the limits (the target advanced by
     // v_target·dt since the last step when the setpoint was on it).
-    const T capture = max_of(
-        c_.capture, T(16) * std::numeric_limits<T>::epsilon() * (T(1) + std::fabs(target_position_rev)));
-    if (std::fabs(e - v_target * dt_s) <= capture && std::fabs(ev) <= a_step) {
+    // The relative-velocity test first: while moving it fails, and the capture distance is not needed.
+    if (std::fabs(ev) <= a_step &&
+        std::fabs(e - v_target * dt_s) <= max_of(c_.capture, T(16) * std::numeric_limits<T>::epsilon() *
+                                                                 (T(1) + std::fabs(target_position_rev)))) {
       // Locked on: follow the target exactly.
       sp_.acceleration_rev_s2 = (v_target - v_prev) * c_.inv_dt;
       sp_.position_rev = target_position_rev;
