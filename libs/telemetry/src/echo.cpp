@@ -197,26 +197,8 @@ int run_echo(const EchoOptions& opt) {
     std::fprintf(stderr, "focrt echo: %s\n", error.c_str());
     return 1;
   }
-  switch (*kind) {
-    case TopicKind::kMotorStates:
-      return echo_loop<focrt_msg_MotorStates>(opt, *participant, *kind, name);
-    case TopicKind::kJointState:
-      return echo_loop<sensor_msgs_msg_dds__JointState_>(opt, *participant, *kind, name);
-    case TopicKind::kMotorCommands:
-      return echo_loop<focrt_msg_MotorCommands>(opt, *participant, *kind, name);
-    case TopicKind::kJointCommands:
-      return echo_loop<focrt_msg_JointCommands>(opt, *participant, *kind, name);
-    case TopicKind::kSupervisorStatus:
-      return echo_loop<focrt_msg_SupervisorStatus>(opt, *participant, *kind, name);
-    case TopicKind::kFaultEvent:
-      return echo_loop<focrt_msg_FaultEvent>(opt, *participant, *kind, name);
-    case TopicKind::kLoopStats:
-      return echo_loop<focrt_msg_LoopStats>(opt, *participant, *kind, name);
-    case TopicKind::kSetpoints:
-      return echo_loop<focrt_msg_Setpoints>(opt, *participant, *kind, name);
-  }
-  return 2;
+  return with_sample_type(
+      *kind, [&]<class T>(std::type_identity<T>) { return echo_loop<T>(opt, *participant, *kind, name); });
 }
-
 
 }  // namespace focrt::telemetry

@@ -43,25 +43,7 @@ std::string dds_topic_name(TopicKind kind, std::string_view robot) {
 }
 
 const dds_topic_descriptor_t* descriptor(TopicKind kind) noexcept {
-  switch (kind) {
-    case TopicKind::kMotorStates:
-      return &focrt_msg_MotorStates_desc;
-    case TopicKind::kJointState:
-      return &sensor_msgs_msg_dds__JointState__desc;
-    case TopicKind::kMotorCommands:
-      return &focrt_msg_MotorCommands_desc;
-    case TopicKind::kJointCommands:
-      return &focrt_msg_JointCommands_desc;
-    case TopicKind::kSupervisorStatus:
-      return &focrt_msg_SupervisorStatus_desc;
-    case TopicKind::kFaultEvent:
-      return &focrt_msg_FaultEvent_desc;
-    case TopicKind::kLoopStats:
-      return &focrt_msg_LoopStats_desc;
-    case TopicKind::kSetpoints:
-      return &focrt_msg_Setpoints_desc;
-  }
-  return nullptr;
+  return with_sample_type(kind, []<class T>(std::type_identity<T>) { return DdsType<T>::desc(); });
 }
 
 namespace detail {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "dds/dds.h"
 #include "focrt/telemetry/qos.hpp"
@@ -31,40 +32,49 @@ inline constexpr std::array<TopicKind, 8> kAllTopicKinds{
 
 [[nodiscard]] const dds_topic_descriptor_t* descriptor(TopicKind kind) noexcept;
 
-// Compile-time link from a generated C sample type to its descriptor.
+// Compile-time link from a generated C sample type to its descriptor: idlc names the descriptor of type
+// T `T_desc`, so each specialisation is that name.
 template <class T>
 struct DdsType;
-template <>
-struct DdsType<focrt_msg_MotorStates> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &focrt_msg_MotorStates_desc; }
-};
-template <>
-struct DdsType<focrt_msg_MotorCommands> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &focrt_msg_MotorCommands_desc; }
-};
-template <>
-struct DdsType<focrt_msg_JointCommands> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &focrt_msg_JointCommands_desc; }
-};
-template <>
-struct DdsType<focrt_msg_SupervisorStatus> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &focrt_msg_SupervisorStatus_desc; }
-};
-template <>
-struct DdsType<focrt_msg_FaultEvent> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &focrt_msg_FaultEvent_desc; }
-};
-template <>
-struct DdsType<focrt_msg_LoopStats> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &focrt_msg_LoopStats_desc; }
-};
-template <>
-struct DdsType<focrt_msg_Setpoints> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &focrt_msg_Setpoints_desc; }
-};
-template <>
-struct DdsType<sensor_msgs_msg_dds__JointState_> {
-  static const dds_topic_descriptor_t* desc() noexcept { return &sensor_msgs_msg_dds__JointState__desc; }
-};
+#define FOCRT_DDS_TYPE(T)                                                      \
+  template <>                                                                  \
+  struct DdsType<T> {                                                          \
+    static const dds_topic_descriptor_t* desc() noexcept { return &T##_desc; } \
+  }
+FOCRT_DDS_TYPE(focrt_msg_MotorStates);
+FOCRT_DDS_TYPE(sensor_msgs_msg_dds__JointState_);
+FOCRT_DDS_TYPE(focrt_msg_MotorCommands);
+FOCRT_DDS_TYPE(focrt_msg_JointCommands);
+FOCRT_DDS_TYPE(focrt_msg_SupervisorStatus);
+FOCRT_DDS_TYPE(focrt_msg_FaultEvent);
+FOCRT_DDS_TYPE(focrt_msg_LoopStats);
+FOCRT_DDS_TYPE(focrt_msg_Setpoints);
+#undef FOCRT_DDS_TYPE
+
+// The catalog's one link from a TopicKind to its generated C sample type T: returns
+// fn(std::type_identity<T>{}) (a value-initialised result for a value outside the enum).
+template <class Fn>
+auto with_sample_type(TopicKind kind, Fn&& fn) {
+  using Result = decltype(fn(std::type_identity<focrt_msg_MotorStates>{}));
+  switch (kind) {
+    case TopicKind::kMotorStates:
+      return fn(std::type_identity<focrt_msg_MotorStates>{});
+    case TopicKind::kJointState:
+      return fn(std::type_identity<sensor_msgs_msg_dds__JointState_>{});
+    case TopicKind::kMotorCommands:
+      return fn(std::type_identity<focrt_msg_MotorCommands>{});
+    case TopicKind::kJointCommands:
+      return fn(std::type_identity<focrt_msg_JointCommands>{});
+    case TopicKind::kSupervisorStatus:
+      return fn(std::type_identity<focrt_msg_SupervisorStatus>{});
+    case TopicKind::kFaultEvent:
+      return fn(std::type_identity<focrt_msg_FaultEvent>{});
+    case TopicKind::kLoopStats:
+      return fn(std::type_identity<focrt_msg_LoopStats>{});
+    case TopicKind::kSetpoints:
+      return fn(std::type_identity<focrt_msg_Setpoints>{});
+  }
+  return Result{};
+}
 
 }  // namespace focrt::telemetry
