@@ -73,59 +73,51 @@ void finish_frame(protocol::FrameWriter& w, std::uint32_t id, can::Frame& out) {
   for (std::size_t i = 0; i < payload.size(); ++i) out.data[i] = payload[i];
 }
 
-}  // namespace
-
-WireFormat compact_wire_format() {
+// The transport's wire format with every register at resolution r: all command registers, and the query's
+// three read runs: 0x000..0x005 (mode .. d current), 0x00a (motor temperature), 0x00d..0x00f (voltage,
+// board temperature, fault). Trajectory-complete and home state are not asked: nothing on the host uses
+// them, and focrt firmware has no home state (it would answer with a read error, 3 bytes per reply).
+WireFormat wire_format_at(Resolution r) {
   WireFormat f;
-  f.position.position = Resolution::kInt16;
-  f.position.velocity = Resolution::kInt16;
-  f.position.feedforward_torque = Resolution::kInt16;
-  f.position.kp_scale = Resolution::kInt16;
-  f.position.kd_scale = Resolution::kInt16;
-  f.position.maximum_torque = Resolution::kInt16;
-  f.position.stop_position = Resolution::kInt16;
-  f.position.watchdog_timeout = Resolution::kInt16;
-  f.position.velocity_limit = Resolution::kInt16;
-  f.position.accel_limit = Resolution::kInt16;
-  f.current.q_current = Resolution::kInt16;
-  f.current.d_current = Resolution::kInt16;
+  protocol::PositionFormat& p = f.position;
+  p.position = r;
+  p.velocity = r;
+  p.feedforward_torque = r;
+  p.kp_scale = r;
+  p.kd_scale = r;
+  p.maximum_torque = r;
+  p.stop_position = r;
+  p.watchdog_timeout = r;
+  p.velocity_limit = r;
+  p.accel_limit = r;
+  f.current.q_current = r;
+  f.current.d_current = r;
   protocol::QueryFormat& q = f.query;
-  // Three read runs: 0x000..0x005 (mode .. d current), 0x00a (motor temperature), 0x00d..0x00f (voltage,
-  // board temperature, fault). Trajectory-complete and home state are not asked: nothing on the host uses
-  // them, and focrt firmware has no home state (it would answer with a read error, 3 bytes per reply).
-  q.mode = Resolution::kInt16;
-  q.position = Resolution::kInt16;
-  q.velocity = Resolution::kInt16;
-  q.torque = Resolution::kInt16;
-  q.q_current = Resolution::kInt16;
-  q.d_current = Resolution::kInt16;
+  q.mode = r;
+  q.position = r;
+  q.velocity = r;
+  q.torque = r;
+  q.q_current = r;
+  q.d_current = r;
   q.abs_position = Resolution::kIgnore;
   q.power = Resolution::kIgnore;
-  q.motor_temperature = Resolution::kInt16;
+  q.motor_temperature = r;
   q.trajectory_complete = Resolution::kIgnore;
   q.home_state = Resolution::kIgnore;
-  q.voltage = Resolution::kInt16;
-  q.temperature = Resolution::kInt16;
-  q.fault = Resolution::kInt16;
+  q.voltage = r;
+  q.temperature = r;
+  q.fault = r;
   return f;
 }
 
+}  // namespace
+
+WireFormat compact_wire_format() {
+  return wire_format_at(Resolution::kInt16);
+}
+
 WireFormat float_wire_format() {
-  WireFormat f;  // the client defaults are float for every command register
-  protocol::QueryFormat& q = f.query;
-  q.mode = Resolution::kFloat;
-  q.position = Resolution::kFloat;
-  q.velocity = Resolution::kFloat;
-  q.torque = Resolution::kFloat;
-  q.q_current = Resolution::kFloat;
-  q.d_current = Resolution::kFloat;
-  q.motor_temperature = Resolution::kFloat;
-  q.trajectory_complete = Resolution::kIgnore;
-  q.home_state = Resolution::kIgnore;
-  q.voltage = Resolution::kFloat;
-  q.temperature = Resolution::kFloat;
-  q.fault = Resolution::kFloat;
-  return f;
+  return wire_format_at(Resolution::kFloat);
 }
 
 std::uint32_t request_can_id(std::uint8_t host_id, std::uint8_t motor_id) {
