@@ -25,6 +25,16 @@ std::uint32_t clamp_count(std::uint32_t count, std::size_t capacity) noexcept {
   return static_cast<std::uint32_t>(std::min<std::size_t>(count, capacity));
 }
 
+// Fills the sequence bound to `buf` from the first `count` entries of `in` (at most the buffer's size):
+// fill(in entry, out entry) for each, then the sequence's length.
+template <class Seq, class Out, std::size_t N, class In, class Fill>
+void fill_sequence(Seq& seq, std::array<Out, N>& buf, const In& in, std::uint32_t count,
+                   Fill&& fill) noexcept {
+  const std::uint32_t n = clamp_count(count, N);
+  for (std::uint32_t i = 0; i < n; ++i) fill(in[i], buf[i]);
+  seq._length = n;
+}
+
 }  // namespace
 
 void copy_bounded(char* dst, std::size_t capacity, const char* src) noexcept {
@@ -84,10 +94,7 @@ const focrt_msg_MotorStates& MotorStatesConverter::convert(const interfaces::Mot
   out_.sample_time_ns = in.sample_time_ns;
   out_.publish_time_ns = in.publish_time_ns;
   out_.dds_publish_time_ns = dds_publish_time_ns;
-  const std::uint32_t n = clamp_count(in.motor_count, buf_.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto& m = in.motors[i];
-    auto& o = buf_[i];
+  fill_sequence(out_.motors, buf_, in.motors, in.motor_count, [this](const auto& m, auto& o) {
     o.id = m.id;
     o.mode = static_cast<std::uint8_t>(m.mode);
     o.fault = m.fault;
@@ -103,8 +110,7 @@ const focrt_msg_MotorStates& MotorStatesConverter::convert(const interfaces::Mot
     o.motor_temp_C = m.motor_temp_C;
     o.board_temp_C = m.board_temp_C;
     o.reply_time_ns = m.reply_time_ns;
-  }
-  out_.motors._length = n;
+  });
   return out_;
 }
 
@@ -142,10 +148,7 @@ MotorCommandsConverter::~MotorCommandsConverter() = default;
 const focrt_msg_MotorCommands& MotorCommandsConverter::convert(const interfaces::MotorCommands& in,
                                                                std::int64_t dds_publish_time_ns) noexcept {
   copy_command_stream_header(in, out_, dds_publish_time_ns);
-  const std::uint32_t n = clamp_count(in.motor_count, buf_.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto& m = in.motors[i];
-    auto& o = buf_[i];
+  fill_sequence(out_.motors, buf_, in.motors, in.motor_count, [](const auto& m, auto& o) {
     o.id = m.id;
     o.mode = static_cast<std::uint8_t>(m.mode);
     o.limited = m.limited != 0;
@@ -153,8 +156,7 @@ const focrt_msg_MotorCommands& MotorCommandsConverter::convert(const interfaces:
     o.q_current_A = m.q_current_A;
     o.d_current_A = m.d_current_A;
     o.watchdog_timeout_s = m.watchdog_timeout_s;
-  }
-  out_.motors._length = n;
+  });
   return out_;
 }
 
@@ -168,16 +170,12 @@ JointCommandsConverter::~JointCommandsConverter() = default;
 const focrt_msg_JointCommands& JointCommandsConverter::convert(const interfaces::JointCommands& in,
                                                                std::int64_t dds_publish_time_ns) noexcept {
   copy_command_stream_header(in, out_, dds_publish_time_ns);
-  const std::uint32_t n = clamp_count(in.joint_count, buf_.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto& j = in.joints[i];
-    auto& o = buf_[i];
+  fill_sequence(out_.joints, buf_, in.joints, in.joint_count, [this](const auto& j, auto& o) {
     o.motor_id = j.motor_id;
     o.mode = static_cast<std::uint8_t>(j.mode);
     copy_bounded(o.joint_name, sizeof(o.joint_name), joint_name_for(joints_, j.motor_id));
     copy_command_targets(j, o);
-  }
-  out_.joints._length = n;
+  });
   return out_;
 }
 
@@ -207,14 +205,12 @@ const focrt_msg_SupervisorStatus& SupervisorStatusConverter::convert(
   out_.last_setpoint_clamp_field = static_cast<std::uint8_t>(in.last_setpoint_clamp_field);
   out_.last_setpoint_clamp_requested = in.last_setpoint_clamp_requested;
   out_.last_setpoint_clamp_applied = in.last_setpoint_clamp_applied;
-  const std::uint32_t n = clamp_count(in.motor_count, buf_.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    buf_[i].id = in.motors[i].id;
-    buf_[i].fault = in.motors[i].fault;
-    buf_[i].flags = in.motors[i].flags;
-    buf_[i].estimated_winding_temp_C = in.motors[i].estimated_winding_temp_C;
-  }
-  out_.motors._length = n;
+  fill_sequence(out_.motors, buf_, in.motors, in.motor_count, [](const auto& m, auto& o) {
+    o.id = m.id;
+    o.fault = m.fault;
+    o.flags = m.flags;
+    o.estimated_winding_temp_C = m.estimated_winding_temp_C;
+  });
   return out_;
 }
 
