@@ -40,11 +40,8 @@ int main(int argc, char** argv) {
       "  controller: section (joint-space or Cartesian leg impedance, torque or position output).");
   cli.add_deployment(&path);
   if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
-  auto dep = config::load_deployment(path);
-  if (!dep) {
-    std::fprintf(stderr, "%s\n", dep.error().c_str());
-    return 1;
-  }
+  const auto dep = stack_tools::load_deployment(path);
+  if (!dep) return 1;
   const config::Deployment& d = *dep;
   auto ctl_r = robot::ImpedanceController::create(d);
   if (!ctl_r) {
@@ -52,8 +49,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   robot::ImpedanceController& ctl = *ctl_r;
-  const auto spec = config::effective_process_rt(d, kName);
-  const double rate_hz = spec ? spec->rate_hz : 1000.0;
+  const double rate_hz = stack_tools::process_rate_hz(d, kName);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
   if (!stack_tools::install_stop_handlers(kName) || !stack_tools::init_ipc_runtime(kName, d.robot)) return 1;
   namespace ports = impedance_ports;
@@ -95,19 +91,11 @@ int main(int argc, char** argv) {
   rt::LatencyHistogram wake;
   // Two missed producer periods are a deadline miss; one period of work is the budget.
   rt::DataTriggeredLoop loop(2 * period_ns, period_ns);
-  stack_tools::LoopStatsTicker stats(kName, period_ns, rep->realtime, 100'000'000, rt::now_ns());
-  auto stats_tick = [&](std::int64_t now) {
-    if (!stats.due(now)) return;
-    stats.set_counters(loop.counters(), states_sub->sequence_gaps());
-    stats.publish(*stats_pub, wake, loop.cycle_time());
-    notifier.kick_if_due(now);
-  };
-  stack_tools::LoopGuard guard(kName);
-  if (!guard.ok()) return 1;
-  loop.run(
-      *waiter,
+  stack_tools::DataLoopShell shell(kName, period_ns, rep->realtime, notifier);
+  if (!shell.ok()) return 1;
+  shell.run(
+      loop, *waiter, *stats_pub, wake, [&] { return states_sub->sequence_gaps(); },
       [&](const rt::DataCycleInfo& info) {
-        guard.beat();
         if (states_sub->take_latest(states) == 0) return;
         wake.record(info.wake_ns - states.publish_time_ns);
         if (sp_sub && sp_sub->take_latest(setpoints) > 0) ctl.on_setpoints(setpoints);
@@ -122,14 +110,10 @@ int main(int argc, char** argv) {
           hb.source_seq = states.seq;
           hb.publish_time_ns = rt::now_ns();
         });
-        stats_tick(info.wake_ns);
       },
-      [&](const rt::DataCycleInfo& info) {
-        guard.beat();
-        stats_tick(info.wake_ns);
-      });
+      [](const rt::DataCycleInfo&) {});  // no MotorStates in time: nothing to command (the shell reports)
 
-  const long long allocations = guard.finish();
+  const long long allocations = shell.guard().finish();
   rt::leave_realtime();
   // Tell the supervisor at once that no more commands will come (it takes the safe action).
   hb_pub->publish_with([&](interfaces::ControllerHeartbeat& hb) {
@@ -139,8 +123,8 @@ int main(int argc, char** argv) {
     hb.publish_time_ns = rt::now_ns();
   });
   notifier.stopping();
-  stats.set_counters(loop.counters(), states_sub->sequence_gaps());
-  stats.print_exit_line(allocations);
+  shell.stats().set_counters(loop.counters(), states_sub->sequence_gaps());
+  shell.stats().print_exit_line(allocations);
   if (ctl.setpoints_enabled()) {
     std::fprintf(stderr, "%s: setpoints applied %llu, held for age %llu joint-cycles%s\n", kName,
                  static_cast<unsigned long long>(ctl.setpoints_applied()),

@@ -67,11 +67,8 @@ int main(int argc, char** argv) {
 
   // ---- configure
   if (!focrt::stack_tools::install_stop_handlers(kProcess)) return 1;
-  auto d = focrt::config::load_deployment(path);
-  if (!d) {
-    std::fprintf(stderr, "%s\n", d.error().c_str());
-    return 1;
-  }
+  const auto d = focrt::stack_tools::load_deployment(path);
+  if (!d) return 1;
   for (const auto& b : d->buses) {
     if (b.type != focrt::config::BusType::kSim) {
       std::fprintf(stderr,

@@ -90,14 +90,10 @@ int main(int argc, char** argv) {
   cli.add_deployment(&path);
   if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
   // ---- configure
-  auto dep = config::load_deployment(path);
-  if (!dep) {
-    std::fprintf(stderr, "%s\n", dep.error().c_str());
-    return 1;
-  }
+  const auto dep = stack_tools::load_deployment(path);
+  if (!dep) return 1;
   const config::Deployment& d = *dep;
-  const auto spec = config::effective_process_rt(d, kName);
-  const double rate_hz = spec ? spec->rate_hz : 1000.0;
+  const double rate_hz = stack_tools::process_rate_hz(d, kName);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
   auto sup_r = robot::Supervisor::create(d, rate_hz);
   if (!sup_r) {
@@ -204,19 +200,11 @@ int main(int argc, char** argv) {
   // ---- loop. The deadline: MotorStates missing for 20 cycles means the transport is gone.
   rt::DataTriggeredLoop loop(20 * period_ns, period_ns);
   rt::LatencyHistogram wake;  // states publish → supervisor wake
-  stack_tools::LoopStatsTicker stats(kName, period_ns, rep->realtime, 100'000'000, rt::now_ns());
-  auto stats_tick = [&](std::int64_t now) {
-    if (!stats.due(now)) return;
-    stats.set_counters(loop.counters(), states_sub->sequence_gaps());
-    stats.publish(*stats_pub, wake, loop.cycle_time());
-    notifier.kick_if_due(now);
-  };
-  stack_tools::LoopGuard guard(kName);
-  if (!guard.ok()) return 1;
-  loop.run(
-      *waiter,
+  stack_tools::DataLoopShell shell(kName, period_ns, rep->realtime, notifier);
+  if (!shell.ok()) return 1;
+  shell.run(
+      loop, *waiter, *stats_pub, wake, [&] { return states_sub->sequence_gaps(); },
       [&](const rt::DataCycleInfo& info) {
-        guard.beat();
         const std::int64_t now = info.wake_ns;
         if (hb_sub->take_latest(hb) > 0) sup.on_heartbeat(hb, now);
         bool new_states = false;
@@ -230,25 +218,22 @@ int main(int argc, char** argv) {
           if (sup.on_joint_commands(cmds, now, out)) publish_out(rt::now_ns());
         }
         if (new_states) publish_status(rt::now_ns());
-        stats_tick(now);
       },
       [&](const rt::DataCycleInfo& info) {
-        guard.beat();
         if (sup.on_states_timeout(info.wake_ns, out)) publish_out(rt::now_ns());
         publish_status(rt::now_ns());
-        stats_tick(info.wake_ns);
       });
 
   // ---- deactivate: every motor stopped.
-  guard.stop_watchdog();
+  shell.guard().stop_watchdog();
   const std::int64_t now = rt::now_ns();
   sup.shutdown(now, out);
   publish_out(now);
   publish_status(now);
-  const long long allocations = guard.allocations();
+  const long long allocations = shell.guard().allocations();
   rt::leave_realtime();
   notifier.stopping();
-  stats.set_counters(loop.counters(), states_sub->sequence_gaps());
-  stats.print_exit_line(allocations);
+  shell.stats().set_counters(loop.counters(), states_sub->sequence_gaps());
+  shell.stats().print_exit_line(allocations);
   return 0;
 }

@@ -1,11 +1,13 @@
 // The scaffolding every focrt RT process (focrt-impedance, focrt-supervisor, focrt-can-transport,
 // focrt-motor-sim) runs around its own loop body, written once:
-//   configure   install_stop_handlers, init_ipc_runtime (errors printed as "<process>: <why>")
+//   configure   load_deployment, process_rate_hz, install_stop_handlers, init_ipc_runtime (errors printed,
+//               with "<process>: " before the process's own)
 //   activate    activate_realtime: the process table's rt entry applied, its warnings printed
 //   loop        LoopGuard: the LoopWatchdog (a loop that stops completing cycles ends the process, see
 //               docs/host-stack.md) and, in a binary built with FOCRT_APP_ALLOC_GUARD=1, the count of the
 //               loop thread's heap allocations from activation on;
-//               LoopStatsTicker: LoopStats published once per interval from the loop's figures
+//               LoopStatsTicker: LoopStats published once per interval from the loop's figures;
+//               DataLoopShell: both around a data-triggered loop's body (focrt-impedance, -supervisor)
 //   deactivate  LoopGuard::finish (watchdog stopped, allocations counted), LoopStatsTicker::print_exit_line
 // Header-only on purpose: FOCRT_APP_ALLOC_GUARD is a per-binary compile definition (focrt_add_rt_app), so
 // LoopGuard is compiled into each app's own main. Only the loop-time members are RT-safe (marked RT).
@@ -16,6 +18,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
@@ -25,6 +29,7 @@
 #include "focrt/rt/loop_watchdog.hpp"
 #include "focrt/rt/process_setup.hpp"
 #include "focrt/rt/stop_signal.hpp"
+#include "focrt/rt/systemd_notify.hpp"
 #include "focrt/stack_tools/loop_report.hpp"
 #if FOCRT_APP_ALLOC_GUARD
 #include "focrt/rt/alloc_guard.hpp"
@@ -48,6 +53,24 @@ inline bool init_ipc_runtime(const char* process, const std::string& robot) {
     return false;
   }
   return true;
+}
+
+// Configure: the deployment file at `path`, validated; nullopt after printing what is wrong (file, line,
+// key).
+inline std::optional<config::Deployment> load_deployment(const std::string& path) {
+  auto d = config::load_deployment(path);
+  if (!d) {
+    std::fprintf(stderr, "%s\n", d.error().c_str());
+    return std::nullopt;
+  }
+  return std::move(*d);
+}
+
+// Configure: the cycle rate of a data-triggered process (the rate of the producer it wakes on): its
+// process-table rate_hz, 1000 Hz without an entry.
+inline double process_rate_hz(const config::Deployment& d, const char* process) {
+  const auto spec = config::effective_process_rt(d, process);
+  return spec ? spec->rate_hz : 1000.0;
 }
 
 // Activate: the deployment's process-table entry for `process` applied (SCHED_FIFO, CPU, memory lock);
@@ -145,6 +168,18 @@ class LoopStatsTicker {
     });
   }
 
+  // RT, for a data-triggered loop: when a sample is due at `now`, the loop's counters and `dropped_samples`
+  // into figures() and one LoopStats published (wake latency from `wake`, cycle time from the loop). True
+  // when it published.
+  template <class Publisher>
+  bool tick(std::int64_t now, const rt::DataTriggeredLoop& loop, std::uint64_t dropped_samples,
+            Publisher& pub, const rt::LatencyHistogram& wake) noexcept {
+    if (!due(now)) return false;
+    set_counters(loop.counters(), dropped_samples);
+    publish(pub, wake, loop.cycle_time());
+    return true;
+  }
+
   // Not RT: the machine-readable exit line (loop_report.hpp) from figures().
   void print_exit_line(long long loop_allocations) const {
     stack_tools::print_exit_line(stderr, process_, figures_, loop_allocations);
@@ -156,6 +191,51 @@ class LoopStatsTicker {
   std::int64_t next_ns_;
   std::uint64_t seq_ = 0;
   LoopFigures figures_;
+};
+
+// A data-triggered RT process's loop with what every such loop does around its body: the watchdog beat
+// first, then, when due, LoopStats (the loop's counters, the dropped input samples, the wake latency) and
+// the systemd watchdog kick. LoopStats at 10 Hz. Construct it on the loop's thread right before run().
+class DataLoopShell {
+ public:
+  static constexpr std::int64_t kStatsIntervalNs = 100'000'000;
+
+  DataLoopShell(const char* process, std::int64_t period_ns, bool realtime, rt::SystemdNotifier& notifier)
+      : stats_(process, period_ns, realtime, kStatsIntervalNs, rt::now_ns()),
+        guard_(process),
+        notifier_(notifier) {}
+
+  // false (printed) when the watchdog could not start: do not run the loop.
+  bool ok() const { return guard_.ok(); }
+
+  // Runs `loop` on `waiter` until the stop flag (or a callback returning false). dropped() gives the input's
+  // dropped samples (e.g. a subscriber's sequence gaps); on_data / on_timeout are the process's own bodies.
+  template <rt::Waiter W, class StatsPublisher, class Dropped, class OnData, class OnTimeout>
+  void run(rt::DataTriggeredLoop& loop, W& waiter, StatsPublisher& stats_pub,
+           const rt::LatencyHistogram& wake, Dropped&& dropped, OnData&& on_data, OnTimeout&& on_timeout) {
+    auto around = [&](auto& body) {
+      return [&](const rt::DataCycleInfo& info) -> bool {
+        guard_.beat();
+        bool keep_going = true;
+        if constexpr (std::is_void_v<decltype(body(info))>) {
+          body(info);
+        } else {
+          keep_going = body(info);
+        }
+        if (stats_.tick(info.wake_ns, loop, dropped(), stats_pub, wake)) notifier_.kick_if_due(info.wake_ns);
+        return keep_going;
+      };
+    };
+    loop.run(waiter, around(on_data), around(on_timeout));
+  }
+
+  LoopGuard& guard() noexcept { return guard_; }
+  LoopStatsTicker& stats() noexcept { return stats_; }
+
+ private:
+  LoopStatsTicker stats_;
+  LoopGuard guard_;  // after stats_: the allocation count starts last
+  rt::SystemdNotifier& notifier_;
 };
 
 }  // namespace focrt::stack_tools
