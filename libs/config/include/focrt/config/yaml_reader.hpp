@@ -114,6 +114,17 @@ class YamlReader {
     return base + "." + std::string(name);
   }
 
+  // Whether `v` is one of the schema's choices (any value is, when it lists none); `list` gets the choices,
+  // comma-separated, for the error message.
+  static bool is_choice(std::string_view v, const Schema& s, std::string& list) {
+    bool ok = s.choices.empty();
+    for (std::string_view c : s.choices) {
+      ok = ok || c == v;
+      list += (list.empty() ? "" : ", ") + std::string(c);
+    }
+    return ok;
+  }
+
   static std::string describe(const YAML::Node& n) {
     switch (n.Type()) {
       case YAML::NodeType::Null:
@@ -214,17 +225,10 @@ class YamlReader {
   void read_value(const YAML::Node& n, const std::string& path, std::string& out, const Schema& s) {
     if (!expect_scalar(n, path, "a string")) return;
     const std::string v = n.Scalar();
-    if (!s.choices.empty()) {
-      bool ok = false;
-      std::string list;
-      for (std::string_view c : s.choices) {
-        ok = ok || c == v;
-        list += (list.empty() ? "" : ", ") + std::string(c);
-      }
-      if (!ok) {
-        error(n, path, "\"" + v + "\" is not one of: " + list);
-        return;
-      }
+    std::string list;
+    if (!is_choice(v, s, list)) {
+      error(n, path, "\"" + v + "\" is not one of: " + list);
+      return;
     }
     out = v;
   }
@@ -308,17 +312,10 @@ class YamlReader {
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.Scalar();
       const std::string p = join(path, key);
-      if (!s.choices.empty()) {
-        bool ok = false;
-        std::string list;
-        for (std::string_view c : s.choices) {
-          ok = ok || c == key;
-          list += (list.empty() ? "" : ", ") + std::string(c);
-        }
-        if (!ok) {
-          error(it->first, p, "unknown key '" + key + "' (known keys here: " + list + ")");
-          continue;
-        }
+      std::string list;
+      if (!is_choice(key, s, list)) {
+        error(it->first, p, "unknown key '" + key + "' (known keys here: " + list + ")");
+        continue;
       }
       if (out.count(key)) {
         error(it->first, p, "duplicate key '" + key + "'");
