@@ -99,6 +99,16 @@ int netlink_transact(NetlinkRequest& req) {
   return result;
 }
 
+// Brings interface `index` up or down (RTM_NEWLINK changing IFF_UP alone); 0 or the kernel's errno.
+int set_link_up(unsigned index, bool up) {
+  NetlinkRequest req(RTM_NEWLINK, 0);
+  req.info()->ifi_family = AF_UNSPEC;
+  req.info()->ifi_index = static_cast<int>(index);
+  req.info()->ifi_flags = up ? static_cast<unsigned>(IFF_UP) : 0u;
+  req.info()->ifi_change = IFF_UP;
+  return netlink_transact(req);
+}
+
 }  // namespace
 
 bool SocketCan::kernel_supports_can() {
@@ -123,12 +133,7 @@ std::string SocketCan::create_vcan(const std::string& name, std::uint32_t mtu) {
   }
   const unsigned index = if_nametoindex(name.c_str());
   if (index == 0) return "vcan '" + name + "' missing after creation: " + errno_text(errno);
-  NetlinkRequest req(RTM_NEWLINK, 0);
-  req.info()->ifi_family = AF_UNSPEC;
-  req.info()->ifi_index = static_cast<int>(index);
-  req.info()->ifi_flags = IFF_UP;
-  req.info()->ifi_change = IFF_UP;
-  const int e = netlink_transact(req);
+  const int e = set_link_up(index, true);
   if (e != 0) return "setting vcan '" + name + "' up failed: " + errno_text(e);
   return {};
 }
@@ -139,11 +144,7 @@ std::string SocketCan::configure_controller(const std::string& name, std::uint32
   if (index == 0) return "CAN interface '" + name + "' not found: " + errno_text(errno);
   {
     // The bit timing can only change while the interface is down.
-    NetlinkRequest down(RTM_NEWLINK, 0);
-    down.info()->ifi_family = AF_UNSPEC;
-    down.info()->ifi_index = static_cast<int>(index);
-    down.info()->ifi_change = IFF_UP;
-    const int e = netlink_transact(down);
+    const int e = set_link_up(index, false);
     if (e != 0) return "setting '" + name + "' down failed: " + errno_text(e);
   }
   NetlinkRequest req(RTM_NEWLINK, 0);
@@ -169,12 +170,7 @@ std::string SocketCan::configure_controller(const std::string& name, std::uint32
   req.end_nest(linkinfo);
   int e = netlink_transact(req);
   if (e != 0) return "configuring bit timing of '" + name + "' failed: " + errno_text(e);
-  NetlinkRequest up(RTM_NEWLINK, 0);
-  up.info()->ifi_family = AF_UNSPEC;
-  up.info()->ifi_index = static_cast<int>(index);
-  up.info()->ifi_flags = IFF_UP;
-  up.info()->ifi_change = IFF_UP;
-  e = netlink_transact(up);
+  e = set_link_up(index, true);
   if (e != 0) return "setting '" + name + "' up failed: " + errno_text(e);
   return {};
 }
