@@ -47,6 +47,22 @@ class EndpointBase {
 
  protected:
   EndpointBase(dds_entity_t topic, dds_entity_t endpoint) noexcept : topic_(topic), endpoint_(endpoint) {}
+  // The topic and the writer (is_writer) or reader of sample type T; nullopt when either cannot be made.
+  template <class T>
+  static std::optional<std::pair<dds_entity_t, dds_entity_t>> create_entities(const Participant& participant,
+                                                                              const std::string& topic_name,
+                                                                              const QosSpec& spec,
+                                                                              bool is_writer,
+                                                                              std::string* error) {
+    dds_entity_t topic = 0;
+    dds_entity_t endpoint = 0;
+    if (!detail::create_endpoint(participant.handle(), DdsType<T>::desc(), topic_name, spec, is_writer,
+                                 &topic, &endpoint, error)) {
+      return std::nullopt;
+    }
+    return std::pair{topic, endpoint};
+  }
+
   void release() noexcept {
     detail::delete_entity(&endpoint_);
     detail::delete_entity(&topic_);
@@ -62,13 +78,9 @@ class Writer : public EndpointBase {
   [[nodiscard]] static std::optional<Writer> create(const Participant& participant,
                                                     const std::string& topic_name, const QosSpec& spec,
                                                     std::string* error = nullptr) {
-    dds_entity_t topic = 0;
-    dds_entity_t writer = 0;
-    if (!detail::create_endpoint(participant.handle(), DdsType<T>::desc(), topic_name, spec, true, &topic,
-                                 &writer, error)) {
-      return std::nullopt;
-    }
-    return Writer(topic, writer);
+    const auto entities = create_entities<T>(participant, topic_name, spec, true, error);
+    if (!entities) return std::nullopt;
+    return Writer(entities->first, entities->second);
   }
 
   // Publishes one sample. Non-blocking for keep-last topics; never throws.
@@ -102,13 +114,10 @@ class Reader : public EndpointBase {
   [[nodiscard]] static std::optional<Reader> create(const Participant& participant,
                                                     const std::string& topic_name, const QosSpec& spec,
                                                     std::string* error = nullptr) {
-    dds_entity_t topic = 0;
-    dds_entity_t reader = 0;
-    if (!detail::create_endpoint(participant.handle(), DdsType<T>::desc(), topic_name, spec, false, &topic,
-                                 &reader, error)) {
-      return std::nullopt;
-    }
-    Reader r(topic, reader);
+    const auto entities = create_entities<T>(participant, topic_name, spec, false, error);
+    if (!entities) return std::nullopt;
+    const dds_entity_t reader = entities->second;
+    Reader r(entities->first, reader);
     r.waitset_ = dds_create_waitset(participant.handle());
     r.condition_ = dds_create_readcondition(reader, DDS_ANY_STATE);
     if (r.waitset_ < 0 || r.condition_ < 0 || dds_waitset_attach(r.waitset_, r.condition_, 0) < 0) {
