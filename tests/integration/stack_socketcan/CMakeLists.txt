@@ -5,7 +5,7 @@
 if(TARGET focrt AND TARGET focrt-fw-sim AND TARGET focrt-can-transport AND TARGET focrt-supervisor
    AND TARGET focrt-impedance)
   add_executable(stack_socketcan_check stack_socketcan_check.cpp)
-  target_link_libraries(stack_socketcan_check PRIVATE focrt::config focrt::ipc focrt::rt
+  target_link_libraries(stack_socketcan_check PRIVATE focrt::cli focrt::config focrt::ipc focrt::rt
                         focrt::can_transport_ports focrt::supervisor_ports)
 
   # Shares the Debian kernel and modules the SocketCAN QEMU test caches.

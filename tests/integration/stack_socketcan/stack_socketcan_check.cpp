@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "can_transport_ports.hpp"
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/observer_ring.hpp"
@@ -42,39 +43,6 @@ struct Options {
   double min_rate_hz = 10.0;
   double wait_s = 120.0;
 };
-
-bool parse(int argc, char** argv, Options* o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto number = [&](double* out) {
-      if (i + 1 >= argc) return false;
-      char* end = nullptr;
-      *out = std::strtod(argv[++i], &end);
-      return end != argv[i] && *end == '\0' && std::isfinite(*out) && *out >= 0.0;
-    };
-    bool ok = true;
-    if (a == "--settle") {
-      ok = number(&o->settle_s);
-    } else if (a == "--window") {
-      ok = number(&o->window_s);
-    } else if (a == "--tolerance") {
-      ok = number(&o->tolerance_rad);
-    } else if (a == "--min-rate") {
-      ok = number(&o->min_rate_hz);
-    } else if (a == "--wait") {
-      ok = number(&o->wait_s);
-    } else if (!a.empty() && a[0] != '-' && o->deployment.empty()) {
-      o->deployment = a;
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "stack_socketcan_check: bad argument '%s'\n", a.c_str());
-      return false;
-    }
-  }
-  return !o->deployment.empty() && o->window_s > 0.0;
-}
 
 // The deployment's reference for one joint, from the schema (controller.joint.targets[]).
 double reference_rad(const focrt::config::JointTarget& t, double t_s) {
@@ -98,12 +66,20 @@ struct JointCheck {
 
 int main(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, &o)) {
-    std::fprintf(stderr,
-                 "usage: stack_socketcan_check DEPLOYMENT --settle S --window S --tolerance RAD "
-                 "--min-rate HZ [--wait S]\n");
-    return 2;
-  }
+  focrt::cli::OptionParser cli("stack_socketcan_check",
+                               "  The in-guest verdict on tracking for the SocketCAN stack test (guest.sh).");
+  const auto non_negative = focrt::cli::Range::at_least(0.0);
+  cli.positional(&o.deployment, "DEPLOYMENT", true)
+      .add_double("--settle", "S", &o.settle_s, "let the joints settle S seconds first (default 2)",
+                  non_negative)
+      .add_double("--window", "S", &o.window_s, "check every sample for S seconds (default 5)",
+                  focrt::cli::Range::above(0.0))
+      .add_double("--tolerance", "RAD", &o.tolerance_rad, "largest joint error (default 0.05)", non_negative)
+      .add_double("--min-rate", "HZ", &o.min_rate_hz, "fewest MotorStates per second (default 10)",
+                  non_negative)
+      .add_double("--wait", "S", &o.wait_s, "wait up to S seconds for the supervisor to run (default 120)",
+                  non_negative);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
   auto d = focrt::config::load_deployment(o.deployment);
   if (!d) {
     std::fprintf(stderr, "%s\n", d.error().c_str());

@@ -8,11 +8,13 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "can_transport_ports.hpp"
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/interfaces/diagnostic.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
@@ -26,19 +28,54 @@
 namespace fi = focrt::interfaces;
 using focrt::rt::now_ns;
 
+namespace {
+
+// args[i] as a number (a whole one up to 127, a CAN id, when `id`); nullopt after printing what is wrong.
+std::optional<double> number_arg(const std::vector<std::string>& args, std::size_t i, const char* name,
+                                 bool id) {
+  std::optional<double> v;
+  if (!id) {
+    v = focrt::cli::to_double(args[i]);
+  } else if (const auto u = focrt::cli::to_unsigned(args[i]); u && *u <= 127) {
+    v = static_cast<double>(*u);
+  }
+  if (!v) {
+    std::fprintf(stderr, "transport_probe: %s needs %s, got '%s'\n", name, id ? "an id 0..127" : "a number",
+                 args[i].c_str());
+  }
+  return v;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  if (argc < 4) return 2;
-  const std::string robot = argv[1];
-  const std::string mode = argv[2];
+  std::vector<std::string> args;
+  focrt::cli::OptionParser cli(
+      "transport_probe",
+      "  A stand-in for the supervisor and for a reader of MotorStates (hold: publish a\n"
+      "  position hold each ms; watch: read only; diag: one DiagnosticRequest).");
+  cli.synopsis({"ROBOT hold ID POSITION_RAD SECONDS", "ROBOT watch SECONDS", "ROBOT diag ID LINE"})
+      .positionals(&args, "ARG", 3, 5);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const std::string robot = args[0];
+  const std::string mode = args[1];
+  const bool hold = mode == "hold";
+  if (!((hold && args.size() == 5) || (mode == "watch" && args.size() == 3) ||
+        (mode == "diag" && args.size() == 4))) {
+    std::fprintf(stderr,
+                 "transport_probe: expected hold ID POSITION_RAD SECONDS, watch SECONDS or diag ID LINE\n");
+    return 2;
+  }
+  const auto id = mode == "watch" ? std::optional<double>(0.0) : number_arg(args, 2, "ID", true);
+  const auto target = hold ? number_arg(args, 3, "POSITION_RAD", false) : std::optional<double>(0.0);
+  const auto seconds =
+      mode == "diag" ? std::optional<double>(0.0) : number_arg(args, hold ? 4 : 2, "SECONDS", false);
+  if (!id || !target || !seconds) return 2;
   if (!focrt::ipc::init_runtime("transport-probe-" + std::to_string(getpid()))) return 3;
   auto states =
       focrt::ipc::subscribe_to(robot, focrt::can_transport_ports::kMotorStates, {.queue_capacity = 1});
   if (!states) return 3;
   if (mode == "hold" || mode == "watch") {
-    const bool hold = mode == "hold";
-    const int id = hold ? std::atoi(argv[3]) : 0;
-    const double target = hold && argc > 4 ? std::atof(argv[4]) : 0.0;
-    const double seconds = std::atof(argv[hold ? 5 : 3]);
     // Stands in for the supervisor (the only MotorCommands publisher).
     auto cmds = focrt::ipc::create_publisher(robot, focrt::supervisor_ports::kMotorCommands);
     auto truth = focrt::ipc::subscribe_to(robot, focrt::motor_sim_ports::kSimTruth, {.queue_capacity = 1});
@@ -47,7 +84,7 @@ int main(int argc, char** argv) {
     std::uint64_t truths = 0;
     fi::MotorStates last{};
     std::uint64_t received = 0;
-    const std::int64_t end = now_ns() + static_cast<std::int64_t>(seconds * 1e9);
+    const std::int64_t end = now_ns() + static_cast<std::int64_t>(*seconds * 1e9);
     std::uint64_t seq = 0;
     while (now_ns() < end) {
       truths += truth->take_latest(last_truth);
@@ -62,9 +99,9 @@ int main(int argc, char** argv) {
           m.source_seq = s.seq;
           m.source_sample_time_ns = s.sample_time_ns;
           m.publish_time_ns = now_ns();
-          m.motors[0].id = static_cast<std::uint8_t>(id);
+          m.motors[0].id = static_cast<std::uint8_t>(*id);
           m.motors[0].mode = fi::MotorMode::kPosition;
-          m.motors[0].position_rad = target;
+          m.motors[0].position_rad = *target;
           m.motors[0].kp_scale = 1.0;
           m.motors[0].kd_scale = 1.0;
           m.motors[0].max_torque_Nm = 0.5;
@@ -87,7 +124,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  if (mode == "diag" && argc > 4) {
+  if (mode == "diag") {
     auto req = focrt::ipc::create_publisher(robot, focrt::supervisor_ports::kDiagnosticRequest);
     auto rep =
         focrt::ipc::subscribe_to(robot, focrt::can_transport_ports::kDiagnosticReply, {.queue_capacity = 4});
@@ -97,10 +134,10 @@ int main(int argc, char** argv) {
     while (!req->has_subscribers() && now_ns() < end)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     fi::DiagnosticRequest q;
-    q.motor_id = static_cast<std::uint8_t>(std::atoi(argv[3]));
+    q.motor_id = static_cast<std::uint8_t>(*id);
     q.seq = 1;
     q.publish_time_ns = now_ns();
-    if (!fi::set_request_text(q, argv[4])) return 2;
+    if (!fi::set_request_text(q, args[3])) return 2;
     req->publish(q);
     fi::DiagnosticReply r;
     while (now_ns() < end) {
