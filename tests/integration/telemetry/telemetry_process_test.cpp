@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -20,6 +21,7 @@
 
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/test/child_process.hpp"
+#include "focrt/test/own_roudi.hpp"
 
 namespace {
 
@@ -43,11 +45,9 @@ std::string write_deployment(const std::string& robot) {
 }  // namespace
 
 TEST(TelemetryProcess, BridgesAOneKilohertzShmStreamToADdsSubscriberWholeAndStopsOnSigterm) {
-  if (focrt::ipc::roudi_running()) GTEST_SKIP() << "another RouDi runs on this host; this test needs its own";
-  focrt::ipc::RoudiProcess::Options ro;
-  ro.config_file = std::string(FOCRT_SOURCE_DIR) + "/config/roudi.toml";
-  auto roudi = focrt::ipc::RoudiProcess::start(ro);
-  ASSERT_TRUE(roudi.ok()) << roudi.error();
+  std::optional<focrt::ipc::RoudiProcess> roudi;
+  focrt::test::start_own_roudi(roudi, FOCRT_SOURCE_DIR "/config/roudi.toml");
+  if (!roudi) return;
 
   const std::string robot = "telproc" + std::to_string(getpid());
   const std::string deployment = write_deployment(robot);
@@ -107,11 +107,9 @@ TEST(TelemetryProcess, RefusesAPriorityAtOrAboveTheRtProcesses) {
 }
 
 TEST(TelemetryProcess, KillingItCostsTheShmPublisherNothing) {
-  if (focrt::ipc::roudi_running()) GTEST_SKIP() << "another RouDi runs on this host; this test needs its own";
-  focrt::ipc::RoudiProcess::Options ro;
-  ro.config_file = std::string(FOCRT_SOURCE_DIR) + "/config/roudi.toml";
-  auto roudi = focrt::ipc::RoudiProcess::start(ro);
-  ASSERT_TRUE(roudi.ok()) << roudi.error();
+  std::optional<focrt::ipc::RoudiProcess> roudi;
+  focrt::test::start_own_roudi(roudi, FOCRT_SOURCE_DIR "/config/roudi.toml");
+  if (!roudi) return;
   const std::string robot = "telkill" + std::to_string(getpid());
   const std::string deployment = write_deployment(robot);
   const std::string pid = std::to_string(getpid());

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -23,6 +24,7 @@
 #include "focrt/can/sim_bus.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/test/child_process.hpp"
+#include "focrt/test/own_roudi.hpp"
 
 namespace {
 
@@ -58,11 +60,9 @@ double field(const std::string& out, const std::string& key) {
 }  // namespace
 
 TEST(TransportProcess, CommandsMoveTheSimulatedMotorDiagnosticsReachItAndSigtermLeavesItStopped) {
-  if (focrt::ipc::roudi_running()) GTEST_SKIP() << "another RouDi runs on this host; this test needs its own";
-  focrt::ipc::RoudiProcess::Options ro;
-  ro.config_file = std::string(FOCRT_SOURCE_DIR) + "/config/roudi.toml";
-  auto roudi = focrt::ipc::RoudiProcess::start(ro);
-  ASSERT_TRUE(roudi.ok()) << roudi.error();
+  std::optional<focrt::ipc::RoudiProcess> roudi;
+  focrt::test::start_own_roudi(roudi, FOCRT_SOURCE_DIR "/config/roudi.toml");
+  if (!roudi) return;
 
   const std::string robot = "tpint" + std::to_string(getpid());
   const std::string deployment = write_deployment(robot);
