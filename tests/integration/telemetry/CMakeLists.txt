@@ -34,7 +34,7 @@ focrt_ros2_reader(ros2_joint_state_reader_typeless ${ros2_from_msg} -t)
 focrt_ros2_reader(ros2_joint_state_reader_nested ${CMAKE_CURRENT_SOURCE_DIR}/ros2_joint_state_nested.idl)
 
 add_executable(telemetry_subscriber telemetry_subscriber.cpp)
-target_link_libraries(telemetry_subscriber PRIVATE focrt::telemetry focrt::test_support)
+target_link_libraries(telemetry_subscriber PRIVATE focrt::cli focrt::telemetry focrt::test_support)
 
 focrt_add_gtest(NAME test_telemetry_dds LABEL integration RUN_SERIAL TIMEOUT 120
   SOURCES telemetry_dds_test.cpp
@@ -50,7 +50,8 @@ add_dependencies(test_telemetry_dds telemetry_subscriber ros2_joint_state_reader
 # The real focrt-telemetry process between iceoryx (its own RouDi) and DDS.
 if(TARGET focrt-telemetry)
   add_executable(shm_motor_states_publisher shm_motor_states_publisher.cpp)
-  target_link_libraries(shm_motor_states_publisher PRIVATE focrt::ipc focrt::can_transport_ports)
+  target_link_libraries(shm_motor_states_publisher PRIVATE focrt::cli focrt::ipc focrt::can_transport_ports
+                        focrt::test_support)
   focrt_add_gtest(NAME test_telemetry_process LABEL integration RUN_SERIAL TIMEOUT 120
     SOURCES telemetry_process_test.cpp
     LIBS focrt::ipc focrt::test_support)

@@ -7,14 +7,15 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "can_transport_ports.hpp"
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/ports.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
+#include "focrt/test/program_args.hpp"
 
 namespace fi = focrt::interfaces;
 
@@ -23,12 +24,17 @@ using focrt::rt::now_ns;
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s ROBOT COUNT\n", argv[0]);
-    return 2;
-  }
-  const std::string robot = argv[1];
-  const int count = std::atoi(argv[2]);
+  std::vector<std::string> args;
+  focrt::cli::OptionParser cli(
+      "shm_motor_states_publisher",
+      "  Publishes COUNT 12-motor MotorStates at 1 kHz (seq 1..COUNT), standing in for "
+      "the transport.");
+  cli.synopsis({"ROBOT COUNT"}).positionals(&args, "ARG", 2, 2);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const std::string robot = args[0];
+  const auto count_arg = focrt::test::whole_arg(cli, "COUNT", args[1], 1'000'000'000);
+  if (!count_arg) return 2;
+  const int count = static_cast<int>(*count_arg);
   if (auto s = focrt::ipc::init_runtime("telemetry-test-publisher-" + std::to_string(getpid())); !s) {
     std::fprintf(stderr, "%s\n", s.message().c_str());
     return 3;

@@ -10,21 +10,17 @@
 
 #include <cinttypes>
 #include <cstdio>
-#include <cstdlib>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "focrt/telemetry/endpoint.hpp"
 #include "focrt/test/motor_states_subscriber.hpp"
+#include "focrt/test/program_args.hpp"
 
 namespace ft = focrt::telemetry;
 
 namespace {
-
-ft::DdsConfig dds(const char* domain) {
-  ft::DdsConfig c;
-  c.domain_id = static_cast<std::uint32_t>(std::atoi(domain));
-  return c;
-}
 
 int run_seq(const ft::Participant& p, const std::string& robot, std::uint64_t count, double timeout_s) {
   auto r = focrt::test::open_motor_states_reader(p, robot);
@@ -110,22 +106,38 @@ int run_stall(const ft::Participant& p, const std::string& robot, double seconds
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 5) {
-    std::fprintf(stderr, "usage: %s seq|late|stall DOMAIN ROBOT ...\n", argv[0]);
+  std::vector<std::string> args;
+  focrt::cli::OptionParser cli(
+      "telemetry_subscriber",
+      "  A DDS subscriber process for the telemetry tests (focrt types and endpoints).");
+  cli.synopsis({"seq DOMAIN ROBOT COUNT TIMEOUT_S", "late DOMAIN ROBOT TIMEOUT_S",
+                "stall DOMAIN ROBOT SECONDS KIND"})
+      .positionals(&args, "ARG", 4, 5);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const std::string& mode = args[0];
+  const bool five = mode == "seq" || mode == "stall";
+  if (!((five && args.size() == 5) || (mode == "late" && args.size() == 4))) {
+    std::fprintf(stderr,
+                 "telemetry_subscriber: expected seq DOMAIN ROBOT COUNT TIMEOUT_S, late DOMAIN ROBOT "
+                 "TIMEOUT_S or stall DOMAIN ROBOT SECONDS KIND\n");
     return 2;
   }
-  const std::string mode = argv[1];
+  const auto domain = focrt::test::whole_arg(cli, "DOMAIN", args[1], 232);
+  const auto count =
+      mode == "seq" ? focrt::test::whole_arg(cli, "COUNT", args[3]) : std::optional<std::uint64_t>(0);
+  const auto seconds =
+      focrt::test::number_arg(cli, mode == "stall" ? "SECONDS" : "TIMEOUT_S", args[mode == "seq" ? 4 : 3]);
+  if (!domain || !count || !seconds) return 2;
+  ft::DdsConfig config;
+  config.domain_id = static_cast<std::uint32_t>(*domain);
   std::string error;
-  auto p = ft::Participant::create(dds(argv[2]), &error);
+  auto p = ft::Participant::create(config, &error);
   if (!p) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 3;
   }
-  const std::string robot = argv[3];
-  if (mode == "seq" && argc == 6)
-    return run_seq(*p, robot, std::strtoull(argv[4], nullptr, 10), std::atof(argv[5]));
-  if (mode == "late" && argc == 5) return run_late(*p, robot, std::atof(argv[4]));
-  if (mode == "stall" && argc == 6) return run_stall(*p, robot, std::atof(argv[4]), argv[5]);
-  std::fprintf(stderr, "bad arguments\n");
-  return 2;
+  const std::string& robot = args[2];
+  if (mode == "seq") return run_seq(*p, robot, *count, *seconds);
+  if (mode == "late") return run_late(*p, robot, *seconds);
+  return run_stall(*p, robot, *seconds, args[4]);
 }

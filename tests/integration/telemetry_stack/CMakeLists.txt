@@ -3,7 +3,7 @@
 # host, and the tests time 1 kHz loops.
 if(TARGET focrt-telemetry AND TARGET focrt-can-transport AND TARGET focrt-motor-sim)
   add_executable(dds_motor_states_reader dds_motor_states_reader.cpp)
-  target_link_libraries(dds_motor_states_reader PRIVATE focrt::telemetry focrt::test_support)
+  target_link_libraries(dds_motor_states_reader PRIVATE focrt::cli focrt::telemetry focrt::test_support)
 
   focrt_add_gtest(NAME test_telemetry_stack LABEL integration RUN_SERIAL TIMEOUT 90
     SOURCES telemetry_stack_test.cpp

@@ -12,11 +12,12 @@
 #include <cinttypes>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "focrt/telemetry/endpoint.hpp"
 #include "focrt/test/motor_states_subscriber.hpp"
+#include "focrt/test/program_args.hpp"
 
 namespace ft = focrt::telemetry;
 
@@ -30,32 +31,37 @@ void on_signal(int) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: %s follow|idle DOMAIN ROBOT TIMEOUT_S\n", argv[0]);
-    return 2;
-  }
-  const std::string mode = argv[1];
+  std::vector<std::string> args;
+  focrt::cli::OptionParser cli(
+      "dds_motor_states_reader",
+      "  A DDS MotorStates reader in its own process: follow takes every sample, idle none.");
+  cli.synopsis({"follow|idle DOMAIN ROBOT TIMEOUT_S"}).positionals(&args, "ARG", 4, 4);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const std::string mode = args[0];
   if (mode != "follow" && mode != "idle") {
-    std::fprintf(stderr, "unknown mode %s\n", argv[1]);
+    std::fprintf(stderr, "dds_motor_states_reader: unknown mode %s (follow or idle)\n", mode.c_str());
     return 2;
   }
+  const auto domain = focrt::test::whole_arg(cli, "DOMAIN", args[1], 232);
+  const auto timeout_s = focrt::test::number_arg(cli, "TIMEOUT_S", args[3]);
+  if (!domain || !timeout_s) return 2;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
 
   ft::DdsConfig config;
-  config.domain_id = static_cast<std::uint32_t>(std::atoi(argv[2]));
+  config.domain_id = static_cast<std::uint32_t>(*domain);
   std::string error;
   auto p = ft::Participant::create(config, &error);
   if (!p) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 3;
   }
-  auto r = focrt::test::open_motor_states_reader(*p, argv[3]);
+  auto r = focrt::test::open_motor_states_reader(*p, args[2]);
   if (!r) return 3;
 
-  const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(std::atof(argv[4]) * 1e9);
+  const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(*timeout_s * 1e9);
   bool said_matched = false;
   focrt::test::SeqCounter seq;
   while (!g_stop && dds_time() < deadline) {

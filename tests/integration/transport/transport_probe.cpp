@@ -22,31 +22,12 @@
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/sim/sim_truth.hpp"
+#include "focrt/test/program_args.hpp"
 #include "motor_sim_ports.hpp"
 #include "supervisor_ports.hpp"
 
 namespace fi = focrt::interfaces;
 using focrt::rt::now_ns;
-
-namespace {
-
-// args[i] as a number (a whole one up to 127, a CAN id, when `id`); nullopt after printing what is wrong.
-std::optional<double> number_arg(const std::vector<std::string>& args, std::size_t i, const char* name,
-                                 bool id) {
-  std::optional<double> v;
-  if (!id) {
-    v = focrt::cli::to_double(args[i]);
-  } else if (const auto u = focrt::cli::to_unsigned(args[i]); u && *u <= 127) {
-    v = static_cast<double>(*u);
-  }
-  if (!v) {
-    std::fprintf(stderr, "transport_probe: %s needs %s, got '%s'\n", name, id ? "an id 0..127" : "a number",
-                 args[i].c_str());
-  }
-  return v;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args;
@@ -66,10 +47,12 @@ int main(int argc, char** argv) {
                  "transport_probe: expected hold ID POSITION_RAD SECONDS, watch SECONDS or diag ID LINE\n");
     return 2;
   }
-  const auto id = mode == "watch" ? std::optional<double>(0.0) : number_arg(args, 2, "ID", true);
-  const auto target = hold ? number_arg(args, 3, "POSITION_RAD", false) : std::optional<double>(0.0);
-  const auto seconds =
-      mode == "diag" ? std::optional<double>(0.0) : number_arg(args, hold ? 4 : 2, "SECONDS", false);
+  const auto id =
+      mode == "watch" ? std::optional<std::uint64_t>(0) : focrt::test::whole_arg(cli, "ID", args[2], 127);
+  const auto target =
+      hold ? focrt::test::number_arg(cli, "POSITION_RAD", args[3]) : std::optional<double>(0.0);
+  const auto seconds = mode == "diag" ? std::optional<double>(0.0)
+                                      : focrt::test::number_arg(cli, "SECONDS", args[hold ? 4 : 2]);
   if (!id || !target || !seconds) return 2;
   if (!focrt::ipc::init_runtime("transport-probe-" + std::to_string(getpid()))) return 3;
   auto states =
