@@ -166,26 +166,4 @@ std::vector<double> StackProbe::joint_positions() const {
   return q;
 }
 
-const char* fault_reason_name(interfaces::FaultReason r) {
-  switch (r) {
-    case interfaces::FaultReason::kNone:
-      return "none";
-    case interfaces::FaultReason::kMotorFault:
-      return "motor fault";
-    case interfaces::FaultReason::kMotorStale:
-      return "motor stale";
-    case interfaces::FaultReason::kHeartbeatTimeout:
-      return "controller heartbeat timeout";
-    case interfaces::FaultReason::kLimitViolation:
-      return "limit violation";
-    case interfaces::FaultReason::kConfigFailed:
-      return "configuration failed";
-    case interfaces::FaultReason::kOverTemperature:
-      return "over-temperature (host model)";
-    case interfaces::FaultReason::kShutdown:
-      return "shutdown";
-  }
-  return "?";
-}
-
 }  // namespace focrt::stack_tools

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "focrt/interfaces/messages.hpp"
+#include "focrt/protocol/mode.hpp"
 #include "focrt/telemetry/convert.hpp"
 #include "focrt/telemetry/deployment.hpp"
 #include "focrt/telemetry/endpoint.hpp"
@@ -14,19 +15,13 @@
 namespace focrt::telemetry {
 namespace {
 
+// The DDS samples carry the numbers as plain integers: a number outside the enum prints "?".
 const char* mode_name(unsigned mode) {
-  static const char* const kNames[] = {"stopped",       "fault",       "enabling",  "calibrating",
-                                       "cal-complete",  "pwm",         "voltage",   "voltage-foc",
-                                       "voltage-dq",    "current",     "position",  "pos-timeout",
-                                       "zero-velocity", "stay-within", "measure-L", "brake"};
-  return mode < 16 ? kNames[mode] : "?";
+  return mode < 16 ? protocol::mode_name(static_cast<protocol::Mode>(mode)) : "?";
 }
 
 const char* fault_reason_name(unsigned r) {
-  static const char* const kNames[] = {
-      "none",          "motor-fault",      "motor-stale", "heartbeat-timeout", "limit-violation",
-      "config-failed", "over-temperature", "shutdown"};
-  return r < 8 ? kNames[r] : "?";
+  return r < 8 ? interfaces::fault_reason_name(static_cast<interfaces::FaultReason>(r)) : "?";
 }
 
 double age_us(std::int64_t now_ns, std::int64_t then_ns) {

@@ -313,7 +313,7 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(stack.states_gaps));
   std::printf("  supervisor at the end: %s, fault %s (motor %u, code %u)\n",
               focrt::interfaces::supervisor_state_name(stack.supervisor.state),
-              fr::fault_reason_name(stack.supervisor.fault_reason), stack.supervisor.faulted_motor_id,
+              fi::fault_reason_name(stack.supervisor.fault_reason), stack.supervisor.faulted_motor_id,
               stack.supervisor.fault_code);
   print_latency("end-to-end (states -> vetted cmd)", stack.e2e);
   print_latency("bare iceoryx 3-hop chain", chain_lat);

@@ -180,6 +180,30 @@ enum class FaultReason : std::uint8_t {
   kShutdown = 7,          // SIGTERM / SIGINT
 };
 
+// The reason's name as focrt status, focrt launch, focrt echo and the benchmarks print it; "?" for a number
+// that is no reason.
+[[nodiscard]] constexpr const char* fault_reason_name(FaultReason r) {
+  switch (r) {
+    case FaultReason::kNone:
+      return "none";
+    case FaultReason::kMotorFault:
+      return "motor fault";
+    case FaultReason::kMotorStale:
+      return "motor stale";
+    case FaultReason::kHeartbeatTimeout:
+      return "controller heartbeat timeout";
+    case FaultReason::kLimitViolation:
+      return "limit violation";
+    case FaultReason::kConfigFailed:
+      return "configuration failed";
+    case FaultReason::kOverTemperature:
+      return "over-temperature (host model)";
+    case FaultReason::kShutdown:
+      return "shutdown";
+  }
+  return "?";
+}
+
 // Bits of SupervisorMotorStatus::flags.
 inline constexpr std::uint16_t kFlagFault = 1u << 0;
 inline constexpr std::uint16_t kFlagStale = 1u << 1;

@@ -52,4 +52,43 @@ static_assert(static_cast<int>(Mode::kStayWithin) == 13);
 static_assert(static_cast<int>(Mode::kMeasureInductance) == 14);
 static_assert(static_cast<int>(Mode::kBrake) == 15);
 
+// The mode's name as focrt echo prints it (moteus' names, shortened); "?" for a number that is no mode.
+[[nodiscard]] constexpr const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::kStopped:
+      return "stopped";
+    case Mode::kFault:
+      return "fault";
+    case Mode::kEnabling:
+      return "enabling";
+    case Mode::kCalibrating:
+      return "calibrating";
+    case Mode::kCalibrationComplete:
+      return "cal-complete";
+    case Mode::kPwm:
+      return "pwm";
+    case Mode::kVoltage:
+      return "voltage";
+    case Mode::kVoltageFoc:
+      return "voltage-foc";
+    case Mode::kVoltageDq:
+      return "voltage-dq";
+    case Mode::kCurrent:
+      return "current";
+    case Mode::kPosition:
+      return "position";
+    case Mode::kPositionTimeout:
+      return "pos-timeout";
+    case Mode::kZeroVelocity:
+      return "zero-velocity";
+    case Mode::kStayWithin:
+      return "stay-within";
+    case Mode::kMeasureInductance:
+      return "measure-L";
+    case Mode::kBrake:
+      return "brake";
+  }
+  return "?";
+}
+
 }  // namespace focrt::protocol

@@ -64,7 +64,4 @@ class StackProbe {
   std::unique_ptr<Impl> impl_;
 };
 
-// "motor fault", "controller heartbeat timeout", ... (the state's name is interfaces::supervisor_state_name)
-const char* fault_reason_name(interfaces::FaultReason r);
-
 }  // namespace focrt::stack_tools
