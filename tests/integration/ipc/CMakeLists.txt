@@ -1,6 +1,6 @@
 # Multi-process iceoryx tests. Each test that starts RouDi runs alone (RUN_SERIAL): one RouDi per host.
 add_executable(focrt_ipc_peer ipc_peer.cpp)
-target_link_libraries(focrt_ipc_peer PRIVATE focrt::ipc)
+target_link_libraries(focrt_ipc_peer PRIVATE focrt::cli focrt::ipc focrt::test_support)
 
 focrt_add_gtest(NAME test_ipc_roudi LABEL integration RUN_SERIAL TIMEOUT 60
                 SOURCES ipc_roudi_test.cpp ipc_support.cpp LIBS focrt::ipc focrt::alloc_guard)

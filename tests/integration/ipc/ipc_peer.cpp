@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +22,7 @@
 #include "focrt/ipc/channel.hpp"
 #include "focrt/ipc/runtime.hpp"
 #include "focrt/rt/clock.hpp"
+#include "focrt/test/program_args.hpp"
 
 using focrt::interfaces::MotorStates;
 
@@ -45,22 +46,43 @@ void fill(MotorStates& m, std::uint64_t seq, double marker) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) return 2;
-  const std::string mode = argv[1];
-  const std::string robot = argv[2];
+  std::vector<std::string> args;
+  focrt::cli::OptionParser cli("focrt_ipc_peer", "  Helper process for the iceoryx integration tests.");
+  cli.synopsis({"publish ROBOT COUNT PERIOD_US MARKER", "hold ROBOT MARKER", "storm ROBOT SUBSCRIBERS",
+                "receive ROBOT COUNT"})
+      .positionals(&args, "ARG", 3, 5);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const std::string mode = args[0];
+  const std::string robot = args[1];
+  const std::size_t n = mode == "publish" ? 5 : 3;
+  if ((mode != "publish" && mode != "hold" && mode != "storm" && mode != "receive") || args.size() != n) {
+    std::fprintf(stderr,
+                 "focrt_ipc_peer: expected publish ROBOT COUNT PERIOD_US MARKER, hold ROBOT MARKER, storm "
+                 "ROBOT SUBSCRIBERS or receive ROBOT COUNT\n");
+    return 2;
+  }
+  // COUNT / SUBSCRIBERS, PERIOD_US, MARKER (0 where the mode has none).
+  const auto count = mode == "hold" ? std::optional<std::uint64_t>(0)
+                                    : focrt::test::whole_arg(cli, mode == "storm" ? "SUBSCRIBERS" : "COUNT",
+                                                             args[2], 1'000'000'000);
+  const auto period_us = mode == "publish" ? focrt::test::whole_arg(cli, "PERIOD_US", args[3], 10'000'000)
+                                           : std::optional<std::uint64_t>(0);
+  const auto marker = mode == "publish" ? focrt::test::number_arg(cli, "MARKER", args[4])
+                      : mode == "hold"  ? focrt::test::number_arg(cli, "MARKER", args[2])
+                                        : std::optional<double>(0.0);
+  if (!count || !period_us || !marker) return 2;
   const auto status = focrt::ipc::init_runtime("focrt-ipc-peer-" + std::to_string(getpid()));
   if (!status.ok()) {
     std::fprintf(stderr, "%s\n", status.message().c_str());
     return 3;
   }
-  if (mode == "receive" && argc == 4) {
-    const long count = std::atol(argv[3]);
+  if (mode == "receive") {
     auto sub = focrt::ipc::Subscriber<MotorStates>::create(robot, {256, 0});
     if (!sub.ok()) return 3;
     MotorStates m;
     long got = 0;
     const std::int64_t deadline = focrt::rt::now_ns() + 5'000'000'000;
-    while (got < count && focrt::rt::now_ns() < deadline) {
+    while (got < static_cast<long>(*count) && focrt::rt::now_ns() < deadline) {
       if (sub->take(m)) {
         ++got;
       } else {
@@ -68,42 +90,38 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("received %ld\n", got);
-    return got >= count ? 0 : 5;
+    return got >= static_cast<long>(*count) ? 0 : 5;
   }
   auto pub = focrt::ipc::Publisher<MotorStates>::create(robot);
   if (!pub.ok()) return 3;
 
-  if (mode == "publish" && argc == 6) {
-    const long count = std::atol(argv[3]);
-    const long period_us = std::atol(argv[4]);
-    const double marker = std::atof(argv[5]);
+  if (mode == "publish") {
     for (int i = 0; i < 500 && !pub->has_subscribers(); ++i) sleep_us(10'000);
     if (!pub->has_subscribers()) return 4;
-    for (long seq = 1; seq <= count; ++seq) {
-      pub->publish_with([&](MotorStates& m) { fill(m, static_cast<std::uint64_t>(seq), marker); });
-      if (period_us > 0) sleep_us(period_us);
+    for (std::uint64_t seq = 1; seq <= *count; ++seq) {
+      pub->publish_with([&](MotorStates& m) { fill(m, seq, *marker); });
+      if (*period_us > 0) sleep_us(static_cast<long>(*period_us));
     }
     sleep_us(300'000);  // let the subscriber drain before the port goes away
     return 0;
   }
-  if (mode == "storm" && argc == 4) {
+  if (mode == "storm") {
     std::vector<focrt::ipc::Subscriber<MotorStates>> subs;
-    for (long i = 0; i < std::atol(argv[3]); ++i) {
+    for (std::uint64_t i = 0; i < *count; ++i) {
       auto s = focrt::ipc::Subscriber<MotorStates>::create(robot, {1, 0});
       if (!s.ok()) return 3;
       subs.push_back(std::move(*s));
     }
     for (std::uint64_t seq = 1;; ++seq) pub->publish_with([&](MotorStates& m) { fill(m, seq, 0.0); });
   }
-  if (mode == "hold" && argc == 4) {
-    const double marker = std::atof(argv[3]);
+  if (mode == "hold") {
     // Hold a chunk loaned from a second port until killed: the SIGKILL case of
     // github.com/eclipse-iceoryx/iceoryx/issues/2193.
     iox::popo::Publisher<MotorStates> raw(focrt::ipc::service_for<MotorStates>(robot, "held"));
     auto chunk = raw.loan();
     if (chunk.has_error()) return 3;
     for (std::uint64_t seq = 1;; ++seq) {
-      pub->publish_with([&](MotorStates& m) { fill(m, seq, marker); });
+      pub->publish_with([&](MotorStates& m) { fill(m, seq, *marker); });
       sleep_us(1000);
     }
   }
