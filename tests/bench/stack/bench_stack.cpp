@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "can_transport_ports.hpp"
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/config/deployment.hpp"
 #include "focrt/interfaces/messages.hpp"
 #include "focrt/ipc/channel.hpp"
@@ -169,11 +170,15 @@ void print_cpu(const std::vector<std::pair<std::string, pid_t>>& pids, const std
 
 int main(int argc, char** argv) {
   double seconds = 12.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--chain-node" && i + 1 < argc) return chain_node(argv[i + 1]);
-    if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
-  }
+  std::string node;
+  focrt::cli::OptionParser cli(
+      "bench_stack",
+      "  The stack benchmark: sim_quadruped.yaml under focrt launch, then a bare iceoryx\n"
+      "  three-hop chain on the same ports, priorities and CPUs.");
+  cli.add_double("--seconds", "S", &seconds, "seconds per part (default 12)", focrt::cli::Range::above(0.0))
+      .add_choice("--chain-node", {"a", "b", "c"}, &node, "internal: run one node of the bare chain");
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  if (!node.empty()) return chain_node(node);
   // A private RouDi for the whole run; it is stopped at exit, after this process's runtime deregistered.
   static std::optional<ipc::RoudiProcess> roudi;
   if (ipc::roudi_running()) {

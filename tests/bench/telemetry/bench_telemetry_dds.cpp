@@ -17,9 +17,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/telemetry/bridge.hpp"
 #include "focrt/telemetry/endpoint.hpp"
@@ -216,9 +218,23 @@ RunResult run(const char* self, double rate_hz, std::uint64_t count, const std::
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 5 && std::strcmp(argv[1], "--subscriber") == 0) {
-    return subscriber(argv[2], std::strtoull(argv[3], nullptr, 10),
-                      std::strcmp(argv[4], "-") == 0 ? "" : argv[4]);
+  std::string sub_robot;
+  std::vector<std::string> sub_args;
+  focrt::cli::OptionParser cli(
+      "bench_telemetry_dds",
+      "  Telemetry over Cyclone DDS loopback: the focrt Bridge to a subscriber in another\n"
+      "  process.");
+  cli.synopsis({"", "--subscriber ROBOT COUNT LATENCY_FILE|-   (internal: the subscriber process)"})
+      .add_string("--subscriber", "ROBOT", &sub_robot, "internal: be the subscriber of ROBOT's motor states")
+      .positionals(&sub_args, "ARG", 0, 2);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  if (!sub_robot.empty() || !sub_args.empty()) {
+    const auto count = sub_args.size() == 2 ? focrt::cli::to_unsigned(sub_args[0]) : std::nullopt;
+    if (sub_robot.empty() || !count) {
+      std::fprintf(stderr, "bench_telemetry_dds: expected --subscriber ROBOT COUNT LATENCY_FILE|-\n");
+      return 2;
+    }
+    return subscriber(sub_robot, *count, sub_args[1] == "-" ? "" : sub_args[1]);
   }
   std::printf(
       "telemetry DDS (Cyclone DDS loopback, %d motors, focrt Bridge -> subscriber in another process, "

@@ -12,10 +12,13 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "focrt/can/bit_timing.hpp"
 #include "focrt/can/sim_bus.hpp"
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/motor/presets.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/latency_histogram.hpp"
@@ -31,7 +34,20 @@ namespace fc = focrt::can;
 
 int main(int argc, char** argv) {
   // The reply deadline after the cycle start (focrt-can-transport's default: 0.6 of the period).
-  const std::int64_t deadline_ns = argc > 1 ? std::atoll(argv[1]) * 1000 : 600'000;
+  std::string deadline_arg;
+  focrt::cli::OptionParser cli("bench_transport_cycle",
+                               "  The 12-motor command+query cycle on two simulated CAN-FD buses at 1 kHz.");
+  cli.positional(&deadline_arg, "DEADLINE_US", false)
+      .epilog("  DEADLINE_US: the reply deadline after the cycle start, in us (default 600)\n");
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const auto deadline_us =
+      deadline_arg.empty() ? std::optional<std::uint64_t>(600) : focrt::cli::to_unsigned(deadline_arg);
+  if (!deadline_us || *deadline_us == 0 || *deadline_us > 1000) {
+    std::fprintf(stderr, "bench_transport_cycle: DEADLINE_US needs a whole number 1..1000, got '%s'\n",
+                 deadline_arg.c_str());
+    return 2;
+  }
+  const std::int64_t deadline_ns = static_cast<std::int64_t>(*deadline_us) * 1000;
   constexpr int kBuses = 2, kPerBus = 6, kCycles = 3000;
   const fc::BitTiming timing{1'000'000, 5'000'000};
   std::vector<std::unique_ptr<fc::SimBus>> host;
