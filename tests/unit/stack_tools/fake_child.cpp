@@ -11,9 +11,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "focrt/cli/option_parser.hpp"
 #include "focrt/rt/clock.hpp"
 #include "focrt/rt/systemd_notify.hpp"
 
@@ -36,25 +39,31 @@ void journal(const char* path, const std::string& name, const char* what) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) return 64;
-  const std::string name = argv[1];
-  const char* journal_path = argv[2];
-  long ready_after_ms = 0;
+  std::vector<std::string> args;
+  std::uint64_t ready_after_ms = 0;
   bool never_ready = false;
+  std::string exit_after;
+  focrt::cli::OptionParser cli("fake_child", "  A stand-in for a focrt process in the Launch tests.");
+  cli.synopsis({"NAME JOURNAL [--ready-after MS | --never-ready] [--exit-after MS CODE]"})
+      .add_unsigned("--ready-after", "MS", &ready_after_ms, "report READY=1 after MS ms (default 0)")
+      .add_flag("--never-ready", &never_ready, "never report READY=1")
+      .add_string("--exit-after", "MS", &exit_after,
+                  "exit after MS ms with the status CODE (the argument after)")
+      .positionals(&args, "ARG", 2, 3);
+  if (const auto exit_status = cli.parse(argc, argv)) return *exit_status;
+  const std::string name = args[0];
+  const char* journal_path = args[1].c_str();
   long exit_after_ms = -1;
   int exit_code = 0;
-  for (int i = 3; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--ready-after" && i + 1 < argc) {
-      ready_after_ms = std::atol(argv[++i]);
-    } else if (a == "--never-ready") {
-      never_ready = true;
-    } else if (a == "--exit-after" && i + 2 < argc) {
-      exit_after_ms = std::atol(argv[++i]);
-      exit_code = std::atoi(argv[++i]);
-    } else {
-      return 64;
+  if (!exit_after.empty() || args.size() == 3) {
+    const auto ms = focrt::cli::to_unsigned(exit_after);
+    const auto code = args.size() == 3 ? focrt::cli::to_unsigned(args[2]) : std::nullopt;
+    if (!ms || !code || *code > 255) {
+      std::fprintf(stderr, "fake_child: --exit-after needs MS CODE (whole numbers, CODE 0..255)\n");
+      return 2;
     }
+    exit_after_ms = static_cast<long>(*ms);
+    exit_code = static_cast<int>(*code);
   }
   std::signal(SIGTERM, on_term);
   journal(journal_path, name, "start");
@@ -63,7 +72,7 @@ int main(int argc, char** argv) {
   bool ready = false;
   while (g_term == 0) {
     const std::int64_t ms = (focrt::rt::now_ns() - t0) / 1'000'000;
-    if (!ready && !never_ready && ms >= ready_after_ms) {
+    if (!ready && !never_ready && ms >= static_cast<std::int64_t>(ready_after_ms)) {
       journal(journal_path, name, "ready");
       notifier.ready();
       ready = true;
