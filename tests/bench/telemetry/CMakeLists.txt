@@ -1,1 +1,1 @@
-focrt_add_bench(NAME bench_telemetry_dds SOURCES bench_telemetry_dds.cpp LIBS focrt::cli focrt::telemetry)
+focrt_add_bench(NAME bench_telemetry_dds SOURCES telemetry_dds_bench.cpp LIBS focrt::cli focrt::telemetry)

@@ -8,7 +8,7 @@ find_library(FOCRT_GTEST_STATIC NAMES libgtest.a)
 get_property(can_sources GLOBAL PROPERTY FOCRT_CAN_SOURCES)
 get_property(can_include GLOBAL PROPERTY FOCRT_CAN_INCLUDE)
 if(FOCRT_GTEST_STATIC AND can_sources)
-  add_executable(can_socketcan_static socketcan_test.cpp ${CMAKE_SOURCE_DIR}/tests/unit/can/bus_contract_tests.cpp
+  add_executable(can_socketcan_static socketcan_test.cpp ${CMAKE_SOURCE_DIR}/tests/unit/can/bus_contract_test.cpp
                  ${can_sources})
   target_include_directories(can_socketcan_static PRIVATE ${can_include} ${CMAKE_SOURCE_DIR}/tests/unit/can)
   target_compile_options(can_socketcan_static PRIVATE -fno-sanitize=all)

@@ -1,4 +1,4 @@
-// SocketCAN backend against a real kernel: the shared bus contract (tests/unit/can/bus_contract_tests.cpp)
+// SocketCAN backend against a real kernel: the shared bus contract (tests/unit/can/bus_contract_test.cpp)
 // plus what only a kernel can show (MTU checks, a missing interface, kernel receive-queue drops, candump
 // interoperability). Built as one static executable so it runs inside a bare initramfs under QEMU
 // (qemu/run_socketcan_qemu.sh), or natively where the host kernel has PF_CAN and vcan.
