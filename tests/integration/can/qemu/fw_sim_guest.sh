@@ -159,7 +159,7 @@ check "missing interface: the message names it" grep -q "interface 'nosuch0' not
 rc_dup=$?
 head -1 /tmp/err_dup
 check "duplicate id: usage error (exit status 2) naming the id" \
-  grep -q -- "--id 1 given twice" /tmp/err_dup
+  grep -q -- "--id 1: given twice" /tmp/err_dup
 check "duplicate id: exit status 2" [ $rc_dup -eq 2 ]
 
 kill -TERM $sim
