@@ -492,6 +492,16 @@ class TelemetryStack : public ::testing::Test {
         << "supervisor state " << int(s.state) << "\n"
         << launch_->stderr_text() << launch_->log("focrt-supervisor");
   }
+  // The stack launched and settled with `reader` (a reliable DDS follower started before it) receiving and
+  // `obs` observing the RT processes.
+  void start_followed(Helper& reader, Observer& obs) {
+    ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
+    ASSERT_TRUE(obs.ok());
+    launch_running();
+    ASSERT_TRUE(reader.wait_for("FIRST ", 15s)) << reader.output() << logs();
+    obs.observe("settle", 1000ms);
+  }
+
   std::string logs() const {
     std::string out = launch_->stderr_text();
     for (const auto& p : {"focrt-can-transport", "focrt-supervisor", "focrt-telemetry"}) {
@@ -535,13 +545,13 @@ std::uint64_t field(const std::string& text, const std::string& key) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------------
-// Must show 1. Edges: the subscriber is attached before the stack starts; the run counted is from the first
-// sample it receives (samples the bridge wrote before discovery matched it are not owed to a volatile
-// reader) to the stop, which is when the test signals `focrt launch`: every MotorStates seq the transport
-// had published by then — read from the test's own shared-memory subscriber, not from the subscriber or
-// the bridge — must have arrived, in order, without a gap, and the run must span at least 10 s (10,000
-// cycles). Samples the bridge still forwards while the stack shuts down may arrive too; they must follow
-// on without a gap.
+// A reliable DDS subscriber gets every sample. Edges: the subscriber is attached before the stack starts; the
+// run counted is from the first sample it receives (samples the bridge wrote before discovery matched it are
+// not owed to a volatile reader) to the stop, which is when the test signals `focrt launch`: every
+// MotorStates seq the transport had published by then — read from the test's own shared-memory subscriber,
+// not from the subscriber or the bridge — must have arrived, in order, without a gap, and the run must span
+// at least 10 s (10,000 cycles). Samples the bridge still forwards while the stack shuts down may arrive too;
+// they must follow on without a gap.
 TEST_F(TelemetryStack, ReliableSubscriberReceivesEveryMotorStateOfATenSecondRunInOrder) {
   Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "60"}, log_dir_);
   ASSERT_TRUE(reader.ok());
@@ -601,7 +611,7 @@ TEST_F(TelemetryStack, ReliableSubscriberReceivesEveryMotorStateOfATenSecondRunI
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Must show 4, the first half: subscribers that stop reading. 4 s windows, one after the other; each
+// Subscribers that stop reading cost the RT loops nothing. 4 s windows, one after the other; each
 // disturbed window is judged against the baseline windows on both sides of it (the machine's load drifts on
 // the scale of seconds; bracketing keeps that drift out of the verdict):
 //   base-1      telemetry bridging at full rate to one reliable DDS subscriber that reads;
@@ -617,12 +627,9 @@ TEST_F(TelemetryStack, ReliableSubscriberReceivesEveryMotorStateOfATenSecondRunI
 TEST_F(TelemetryStack, SubscribersThatStopReadingCostTheRtLoopsNoOverrunsAndNoLatency) {
   judge_with_one_repeat([&](Verdict& v) {
     Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "120"}, log_dir_);
-    ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
     Observer obs("quad");
-    ASSERT_TRUE(obs.ok());
-    launch_running();
-    ASSERT_TRUE(reader.wait_for("FIRST ", 15s)) << reader.output() << logs();
-    obs.observe("settle", 1000ms);
+    start_followed(reader, obs);
+    if (HasFatalFailure()) return;
     const Window base1 = obs.observe("base-1", kWindow);
 
     ASSERT_EQ(::kill(reader.pid(), SIGSTOP), 0);
@@ -673,22 +680,19 @@ TEST_F(TelemetryStack, SubscribersThatStopReadingCostTheRtLoopsNoOverrunsAndNoLa
   });
 }
 
-// Must show 4, the second half: SIGKILL of focrt-telemetry while it bridges. base-1 (telemetry running),
+// SIGKILL of focrt-telemetry while it bridges costs the RT loops nothing: base-1 (telemetry running),
 // the kill, a window from the kill, and base-2 (the stack without telemetry); the window is judged against
 // both baselines. focrt-telemetry reads the observer rings and holds no iceoryx port of an RT process, so
 // nothing of it is left for a publisher to deliver to. Then the iceoryx side: the subscribers that existed
 // before the kill go on receiving, and subscribers created after it receive MotorStates and
-// SupervisorStatus. (Before the observer rings, one kill in 26 landed inside an iceoryx take() of the
-// bridge and livelocked the transport's next publish; docs/telemetry.md, "Why observer rings".)
+// SupervisorStatus. (A bridge that held iceoryx subscribers could be killed inside a take() and livelock
+// the transport's next publish; docs/telemetry.md, "Why observer rings".)
 TEST_F(TelemetryStack, KillingTheTelemetryProcessCostsTheRtLoopsNoOverrunsAndNoLatency) {
   judge_with_one_repeat([&](Verdict& v) {
     Helper reader("follow", {"follow", std::to_string(kDomain), "quad", "120"}, log_dir_);
-    ASSERT_TRUE(reader.ok() && reader.wait_for("READY", 10s)) << reader.output();
     Observer obs("quad");
-    ASSERT_TRUE(obs.ok());
-    launch_running();
-    ASSERT_TRUE(reader.wait_for("FIRST ", 15s)) << reader.output() << logs();
-    obs.observe("settle", 1000ms);
+    start_followed(reader, obs);
+    if (HasFatalFailure()) return;
     const Window base1 = obs.observe("base-1", kWindow);
     const pid_t telemetry = launch_->pids().at("focrt-telemetry");
     const std::int64_t kill_ns = focrt::rt::now_ns();
@@ -778,7 +782,7 @@ TEST_F(TelemetryStack, KillingTheTelemetryProcessCostsTheRtLoopsNoOverrunsAndNoL
   });
 }
 
-// Must show 4, amplified: many observers SIGKILLed one after another. Before the first baseline, three more
+// Many observers SIGKILLed one after another cost the RT loops nothing. Before the first baseline, three more
 // focrt-telemetry processes and three `focrt status --watch` are started beside the launcher's
 // focrt-telemetry, so seven readers of the RT processes' observer rings run (the bridges draining at 1 kHz,
 // the status probes polling). In an 8 s window they are SIGKILLed one by one, 1 s apart, at whatever
